@@ -3,7 +3,8 @@
 //! error together with its resolution and wall time.
 
 use crate::{
-    Boundary, ConjugateGradient, Fluid, FluidParams, Isph, PressureGradient, PressureSolver, Result,
+    Boundary, ConjugateGradient, Divergence, Fluid, FluidParams, Isph, PressureGradient,
+    PressureSolver, Result,
 };
 use floe_kernel::{CubicSpline, Kernel, ParticleSet, Periodicity, Vector, lattice};
 use std::f64::consts::PI;
@@ -330,6 +331,9 @@ fn periodic_box(
     params.gravity = Vector::<2>::zeros();
     params.viscosity = viscosity;
     params.gradient = gradient;
+    // No free surface and no walls: the corrected divergence is the more accurate one here
+    // (Taylor–Green 50 × 50: 4.5% against 5.8% with the stable form; see `Divergence`).
+    params.divergence = Divergence::Corrected;
     if !shifting {
         params.shifting = None;
     }

@@ -17,7 +17,8 @@ pub mod step;
 
 pub use error::{Error, Result};
 pub use params::{
-    ArtificialViscosity, FluidParams, PpeSource, PressureGradient, Shifting, TimeStepControl,
+    ArtificialViscosity, Divergence, FluidParams, PpeSource, PressureGradient, Shifting,
+    TimeStepControl,
 };
 pub use solver::{ConjugateGradient, Preconditioner, PressureSolver, SparseCholesky};
 pub use step::{Boundary, Fluid, Isph, StepReport};

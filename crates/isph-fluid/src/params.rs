@@ -16,6 +16,36 @@ pub enum PpeSource {
     Blend(f64),
 }
 
+/// Discretisation of the velocity divergence in the PPE's divergence-free source.
+///
+/// The corrector applies the corrected gradient `G_i P = L_i Σ_j V_j (P_j - P_i) ∇_i W_ij`,
+/// whose negative adjoint (volume-weighted) is the sum form
+/// `D*_i u = Σ_j V_j (L_i u_i + L_j u_j)·∇_i W_ij`. With an adjoint pair the projection
+/// `u = u* - Δt/ρ₀ G P` can only remove kinetic energy; with any other divergence it need not
+/// be a projection at all. `D*` itself is not Galilean invariant where the support is
+/// truncated (a free surface moving normal to itself would see a divergence `~ 2 u_n/h`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Divergence {
+    /// `tr(L_i Σ_j V_j (u*_j - u*_i) ⊗ ∇_i W_ij)`, walls with the normal approach
+    /// `n_i n_iᵀ (u*_w - u*_i)`: exact for linear fields, the most accurate on smooth flows
+    /// (Taylor–Green, 50 × 50: worst kinetic-energy error 4.5% against 5.8% with
+    /// [`Stable`](Self::Stable)). Not a projection on a disordered free surface: on a
+    /// dam-break state (20 across, `T = 1.2`) the one-step map `u* → u` had spectral radius
+    /// 1.04 (15 growing modes on a few particles near the surge front and the surface), and
+    /// the dam break blew up at `T ≈ 2`.
+    Corrected,
+    /// `Σ_j V_j [L_j (u*_j - ū_i) + L_i (u*_i - ū_i)]·∇_i W_ij` with `ū_i` the Shepard mean of
+    /// `u*` around `i`, walls with the normal approach `n_i n_iᵀ (u*_w - ū_i)`: `D*` applied
+    /// to the velocity relative to its local mean. The particle-scale part of the velocity,
+    /// where the instability lives, sees the adjoint form; uniform motion is divergence-free;
+    /// smooth fields get the divergence to the order of `∇L` and `Σ_j V_j ∇W_ij`. On the
+    /// same dam-break state the spectral radius is 1 (to 2e-8) and the dam break runs to the
+    /// end of the experiment (20 and 40 across). (Walls weighted twice, the image of the
+    /// approaching fluid in `D*`'s wall truncation, did as well on the dam break but made a
+    /// light elastic floe's coupling blow up.) Default: free-surface flows need it.
+    Stable,
+}
+
 /// Discretisation of the pressure gradient in the corrector.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum PressureGradient {
@@ -32,7 +62,15 @@ pub enum PressureGradient {
 /// `δr_i = -C h |u_i| Δt ∇C_i`, `∇C_i = Σ_j V_j (1 + 0.2 (W_ij/W(Δx))⁴) ∇_i W_ij` over fluid
 /// and boundary particles, its component along the surface normal removed near a free
 /// surface, limited to `max_shift · h` per step; velocities are corrected to first order,
-/// `u_i += (∇u)_i δr_i`.
+/// `u_i += (∇u)_i δr_i`, with `∇u` the corrected gradient over the fluid only, and the
+/// corrected velocity kept within the range of the neighbours' velocities (each component).
+/// The velocity correction re-samples the fluid's own velocity field at the shifted
+/// position: with the walls' no-slip velocity in `∇u`, the shear across the first wall layer
+/// (`|u|/Δx`) turned a shift of `0.1 h` into a kick of `~ 0.1 |u|` per step and fed energy
+/// into the dam break's surge (+20 to +70 J per 0.3 of `T` against the column's 39 J); the
+/// range limit keeps a steep or noisy `∇u` from extrapolating past the neighbours (an
+/// interpolation cannot leave their range), which held the 40-across dam break past
+/// `T = 2.4`, where it otherwise blew up.
 ///
 /// The default `C = 20` is the best of 5, 10, 20, 40 on the Taylor–Green vortex (Re = 100,
 /// 50 × 50, worst kinetic-energy error over `t ≤ 1`: 8.2%, 4.4%, 3.7%, 4.3%); without
@@ -130,20 +168,19 @@ pub struct FluidParams<const D: usize> {
     pub epsilon: f64,
     /// PPE source term.
     pub source: PpeSource,
+    /// Divergence form of the divergence-free source.
+    pub divergence: Divergence,
     /// Pressure-gradient form of the corrector.
     pub gradient: PressureGradient,
     /// Kernel-gradient correction is used where the smallest eigenvalue of the moment matrix
     /// `M_i` is at least this (default 0.2, the splash threshold of Marrone et al. 2010);
     /// sparser, one-sided neighbourhoods (a surge front, a splash) use the plain operator.
     pub correction_min_eigenvalue: f64,
-    /// First-order consistency correction of the PPE Laplacian, with the pressure gradient
-    /// lagged by one step (deferred correction): makes the operator exact for a linear
-    /// pressure where the support is truncated (free surface). Default on: without it the
-    /// hydrostatic pressure near the surface is ~25% too high and a tank at rest does not
-    /// stay at rest.
+    /// First-order consistency correction of the PPE Laplacian for the hydrostatic pressure
+    /// gradient `ρ₀ g`: makes the operator exact for it where the support is truncated (free
+    /// surface). Default on: without it the hydrostatic pressure near the surface is ~25% too
+    /// high and a tank at rest does not stay at rest.
     pub laplacian_correction: bool,
-    /// Fixed-point passes of that correction per step (solve, update `∇P`, solve again).
-    pub correction_passes: usize,
     /// Safeguard keeping fluid particles out of boundaries (see `Isph::step`, step 5).
     /// Default on; inactive for fluid at rest.
     pub no_penetration: bool,
@@ -181,10 +218,10 @@ impl<const D: usize> FluidParams<D> {
             gravity,
             epsilon: 0.001,
             source: PpeSource::DivergenceFree,
+            divergence: Divergence::Stable,
             gradient: PressureGradient::Corrected,
             correction_min_eigenvalue: 0.2,
             laplacian_correction: true,
-            correction_passes: 1,
             no_penetration: true,
             shifting: Some(Shifting::default()),
             artificial_viscosity: None,

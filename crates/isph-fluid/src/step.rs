@@ -1,7 +1,7 @@
 //! The projection step (PHYSICS.md §2, the paper's eqs. 3–7).
 
 use crate::ppe::{DIRICHLET, PpeSystem};
-use crate::{Error, FluidParams, PpeSource, PressureGradient, PressureSolver, Result};
+use crate::{Divergence, Error, FluidParams, PpeSource, PressureGradient, PressureSolver, Result};
 use floe_kernel::operators::{self, Pairs};
 use floe_kernel::{CellGrid, Kernel, Matrix, NeighbourList, ParticleSet, Periodicity, Vector};
 use rayon::prelude::*;
@@ -105,8 +105,6 @@ pub struct Isph<K: Kernel<D>, const D: usize> {
     scalar: Vec<f64>,
     correction: Vec<Matrix<D>>,
     grad: Vec<Vector<D>>,
-    /// `∇P` of the last corrector, for the deferred consistency correction of the PPE.
-    grad_prev: Vec<Vector<D>>,
     /// Unit normal of the boundaries seen from each fluid particle (zero away from them).
     wall_normal: Vec<Vector<D>>,
     ppe: PpeSystem,
@@ -144,7 +142,6 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
             scalar: Vec::new(),
             correction: Vec::new(),
             grad: Vec::new(),
-            grad_prev: Vec::new(),
             wall_normal: Vec::new(),
             ppe: PpeSystem::default(),
         })
@@ -250,11 +247,6 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
         self.volume.clear();
         self.volume
             .extend(fluid.particles.mass.iter().map(|m| m / rho0));
-        if self.grad_prev.len() != n {
-            // A new fluid: the hydrostatic gradient is the best first guess.
-            self.grad_prev.clear();
-            self.grad_prev.resize(n, g * rho0);
-        }
 
         // 1. Predictor at rⁿ.
         self.bin_boundaries(boundaries)?;
@@ -328,31 +320,20 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
         fluid.free_surface.clone_from(&fs);
         let n_free = fs.iter().filter(|&&f| f).count();
 
-        // 3. PPE, with `passes` fixed-point passes of the deferred consistency correction.
-        let (mut iterations, mut residual) = (0, 0.0);
-        let (mut assemble_seconds, mut solve_seconds) = (0.0, 0.0);
-        let passes = if self.params.laplacian_correction {
-            self.params.correction_passes
-        } else {
-            1
+        // 3. PPE and the pressure gradient.
+        let t_assemble = Instant::now();
+        self.assemble(&r_star, boundaries, &fs, dt, &fluid.particles.mass)?;
+        let assemble_seconds = t_assemble.elapsed().as_secs_f64();
+        let t_solve = Instant::now();
+        let (iterations, residual) = match self.solve_pressure(&mut fluid.pressure) {
+            Ok(r) => r,
+            Err(e) => {
+                self.r_star = r_star;
+                return Err(e);
+            }
         };
-        for _ in 0..passes {
-            let t_assemble = Instant::now();
-            self.assemble(&r_star, boundaries, &fs, dt, &fluid.particles.mass)?;
-            assemble_seconds += t_assemble.elapsed().as_secs_f64();
-            let t_solve = Instant::now();
-            let (it, res) = match self.solve_pressure(&mut fluid.pressure) {
-                Ok(r) => r,
-                Err(e) => {
-                    self.r_star = r_star;
-                    return Err(e);
-                }
-            };
-            (iterations, residual) = (iterations + it, res);
-            solve_seconds += t_solve.elapsed().as_secs_f64();
-            self.pressure_gradient(&r_star, boundaries, &fluid.pressure, &fluid.particles.mass)?;
-            self.grad_prev.clone_from(&self.grad);
-        }
+        let solve_seconds = t_solve.elapsed().as_secs_f64();
+        self.pressure_gradient(&r_star, boundaries, &fluid.pressure, &fluid.particles.mass)?;
 
         // 4. Corrector.
         let u_old = &mut fluid.particles.velocity;
@@ -579,75 +560,24 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
         let rho0 = self.params.rest_density;
         let g = self.params.gravity;
         let eps2 = (self.params.epsilon * self.kernel.h()).powi(2);
-        let k = &self.kernel;
         // Source s_i (PHYSICS.md §2): divergence of u* over the fluid, and/or density deficit.
         let n = x.len();
-        self.scalar.clear();
-        self.scalar.resize(n, 0.0);
-        let pairs = Pairs::new(x, x, &self.list, &self.periodicity)?;
         let (alpha_df, alpha_di) = match self.params.source {
             PpeSource::DivergenceFree => (1.0, 0.0),
             PpeSource::DensityInvariant => (0.0, 1.0),
             PpeSource::Blend(a) => (1.0 - a, a),
         };
         if alpha_df > 0.0 {
-            // Corrected divergence tr(G_i L_i), G_i = Σ_j V_j (u*_j - u*_i) ⊗ ∇_i W_ij: exact
-            // for linear fields, so a stretched particle arrangement (M_i ≠ I) does not
-            // create a spurious divergence for the PPE to project out.
-            let mut gu = vec![Matrix::<D>::zeros(); n];
-            operators::vector_gradient(
-                &pairs,
-                k,
-                &self.volume,
-                &self.u_star,
-                &self.u_star,
-                &mut gu,
-            )?;
-            // Boundaries enter with the velocity a fluid particle moving with them would have
-            // after the predictor, u*_w = u_w + Δt (g - a_w): zero divergence for fluid at rest
-            // relative to the wall (the hydrostatic part is in the Neumann terms), and a
-            // divergence that pushes back fluid moving into the wall. Only the component of
-            // u*_w - u*_i along the wall normal seen from the fluid particle,
-            // n_i = -Σ_w V_w ∇_i W_iw / |…|, counts: the wall is impermeable, and fluid
-            // sliding along it has no divergence. (With the full relative velocity the
-            // correction matrix turns the slip into a source that changes as the fluid rows
-            // pass over the wall rows: in a 0.1 m layer sliding at 2 m/s over a floor the
-            // vertical speeds grew from 1.1e-2 to 1.5e-2 m/s within 0.4 s; they now decay,
-            // tests/stability.rs.)
-            let normal = &mut self.wall_normal;
-            normal.clear();
-            normal.resize(n, Vector::zeros());
-            for (b, w) in boundaries.iter().zip(&self.walls) {
-                let p = b.particles;
-                let pairs = Pairs::new(x, &p.position, &w.fluid_to_wall, &self.periodicity)?;
-                pairs.gather(normal, |_, j, rij, r| {
-                    rij * (-p.volume(j) * k.grad_factor(r))
-                })?;
+            self.source_divergence(x, boundaries, dt)?;
+            for s in self.scalar.iter_mut() {
+                *s *= alpha_df / dt;
             }
-            normal.iter_mut().for_each(|v| {
-                let len = v.norm();
-                if len > 0.0 {
-                    *v /= len;
-                }
-            });
-            let normal = &self.wall_normal;
-            for (b, w) in boundaries.iter().zip(&self.walls) {
-                let p = b.particles;
-                let pairs = Pairs::new(x, &p.position, &w.fluid_to_wall, &self.periodicity)?;
-                let u_star = &self.u_star;
-                pairs.gather(&mut gu, |i, j, rij, r| {
-                    let a = b.acceleration.map_or(Vector::zeros(), |a| a[j]);
-                    let uw = p.velocity[j] + (g - a) * dt;
-                    let n = normal[i];
-                    let approach = n * n.dot(&(uw - u_star[i]));
-                    approach * (rij * (p.volume(j) * k.grad_factor(r))).transpose()
-                })?;
-            }
-            operators::correct_vector_gradient(&self.correction, &mut gu)?;
-            for (s, g) in self.scalar.iter_mut().zip(&gu) {
-                *s = alpha_df * g.trace() / dt;
-            }
+        } else {
+            self.scalar.clear();
+            self.scalar.resize(n, 0.0);
         }
+        let k = &self.kernel;
+        let pairs = Pairs::new(x, x, &self.list, &self.periodicity)?;
         if alpha_di > 0.0 {
             let mut rho = vec![0.0; n];
             operators::add_self_density(k, mass, &mut rho)?;
@@ -677,9 +607,11 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
         }
         // Consistency correction: for a linear field Σ_j c_ij (P_i - P_j) = -m_i·∇P with
         // m_i = Σ_j c_ij (r_j - r_i), non-zero where the support is truncated (free surface).
-        // Adding m_i·∇P_i, with ∇P lagged from the last step, makes the operator exact for
-        // linear pressure there too, without breaking the matrix's symmetry. Wall neighbours
-        // count in m_i: their Neumann terms are linear extensions too.
+        // Adding m_i·ρ₀g makes the operator exact there for the hydrostatic pressure, without
+        // breaking the matrix's symmetry. Wall neighbours count in m_i: their Neumann terms
+        // are linear extensions too. (With the last step's ∇P in place of ρ₀g the correction
+        // is an explicit feedback of the pressure on itself: it fed energy into the dam break
+        // at the surge front, 20 across blew up at T = 2.35; with ρ₀g it completes.)
         if self.params.laplacian_correction {
             let mut m = vec![Vector::<D>::zeros(); n];
             pairs.gather(&mut m, |i, j, rij, r| {
@@ -692,8 +624,9 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
                     -rij * coefficient(mass[i], p.mass[j], p.density[j], r)
                 })?;
             }
-            for ((b, m), g) in self.scalar.iter_mut().zip(&m).zip(&self.grad_prev) {
-                *b -= m.dot(g);
+            let hydrostatic = g * rho0;
+            for (b, m) in self.scalar.iter_mut().zip(&m) {
+                *b -= m.dot(&hydrostatic);
             }
         }
         // Groups of particles without Dirichlet contact are pinned with a compatible b.
@@ -713,6 +646,87 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
                 push(j, coefficient(mass[i], mass[j], rho0, r));
             }
         });
+        Ok(())
+    }
+
+    /// The divergence of `u*` for the PPE source, into `self.scalar`, in the chosen
+    /// [`Divergence`] form. Walls enter with `u*_w = u_w + Δt (g - a_w)` (the velocity a fluid
+    /// particle moving with the wall has after the predictor: zero divergence for fluid at
+    /// rest relative to the wall), normal component only along the wall normal seen from the
+    /// fluid particle, `n_i = -Σ_w V_w ∇_i W_iw / |…|`: the wall is impermeable, and fluid
+    /// sliding along it has no divergence. (With the full relative velocity the correction
+    /// matrix turned the slip into a source that changes as fluid rows pass over wall rows:
+    /// a 0.1 m layer sliding at 2 m/s over a floor grew its vertical speeds from 1.1e-2 to
+    /// 1.5e-2 m/s within 0.4 s; tests/stability.rs.)
+    fn source_divergence(
+        &mut self,
+        x: &[Vector<D>],
+        boundaries: &[Boundary<'_, D>],
+        dt: f64,
+    ) -> Result<()> {
+        let n = x.len();
+        let k = &self.kernel;
+        let g = self.params.gravity;
+        let (vol, u, corr) = (&self.volume, &self.u_star, &self.correction);
+        let pairs = Pairs::new(x, x, &self.list, &self.periodicity)?;
+        let normal = &mut self.wall_normal;
+        normal.clear();
+        normal.resize(n, Vector::zeros());
+        for (b, w) in boundaries.iter().zip(&self.walls) {
+            let p = b.particles;
+            let pairs = Pairs::new(x, &p.position, &w.fluid_to_wall, &self.periodicity)?;
+            pairs.gather(normal, |_, j, rij, r| {
+                rij * (-p.volume(j) * k.grad_factor(r))
+            })?;
+        }
+        normal.iter_mut().for_each(|v| {
+            let len = v.norm();
+            if len > 0.0 {
+                *v /= len;
+            }
+        });
+        let normal = &self.wall_normal;
+        // The local mean the stable form takes the divergence of the velocity relative to.
+        let mean = match self.params.divergence {
+            Divergence::Corrected => None,
+            Divergence::Stable => {
+                // Shepard mean ū_i = Σ_j V_j W_ij u*_j / Σ_j V_j W_ij, self included.
+                let w0 = k.w(0.0);
+                let mut weighted = vec![Vector::<D>::zeros(); n];
+                let mut weight = vec![0.0; n];
+                pairs.gather(&mut weighted, |_, j, _, r| u[j] * (vol[j] * k.w(r)))?;
+                pairs.gather(&mut weight, |_, j, _, r| vol[j] * k.w(r))?;
+                let mean: Vec<Vector<D>> = (0..n)
+                    .map(|i| (weighted[i] + u[i] * (vol[i] * w0)) / (weight[i] + vol[i] * w0))
+                    .collect();
+                Some(mean)
+            }
+        };
+        let div = &mut self.scalar;
+        div.clear();
+        div.resize(n, 0.0);
+        match &mean {
+            // tr(L_i Σ_j V_j (u*_j - u*_i) ⊗ ∇_i W_ij) = Σ_j V_j (u*_j - u*_i)·L_i ∇_i W_ij.
+            None => pairs.gather(div, |i, j, rij, r| {
+                (corr[i] * (u[j] - u[i])).dot(rij) * (vol[j] * k.grad_factor(r))
+            })?,
+            // Σ_j V_j [L_j (u*_j - ū_i) + L_i (u*_i - ū_i)]·∇_i W_ij.
+            Some(mean) => pairs.gather(div, |i, j, rij, r| {
+                let du = corr[j] * (u[j] - mean[i]) + corr[i] * (u[i] - mean[i]);
+                du.dot(rij) * (vol[j] * k.grad_factor(r))
+            })?,
+        }
+        for (b, w) in boundaries.iter().zip(&self.walls) {
+            let p = b.particles;
+            let pairs = Pairs::new(x, &p.position, &w.fluid_to_wall, &self.periodicity)?;
+            pairs.gather(div, |i, j, rij, r| {
+                let a = b.acceleration.map_or(Vector::zeros(), |a| a[j]);
+                let uw = p.velocity[j] + (g - a) * dt;
+                let reference = mean.as_ref().map_or(u[i], |m| m[i]);
+                let approach = normal[i] * normal[i].dot(&(uw - reference));
+                (corr[i] * approach).dot(rij) * (p.volume(j) * k.grad_factor(r))
+            })?;
+        }
         Ok(())
     }
 
@@ -851,7 +865,8 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
             .map_or(h / 1.3, |v| v.powf(1.0 / D as f64));
         let w_dx = k.w(dx);
         let weight = |r: f64| 1.0 + 0.2 * (k.w(r) / w_dx).powi(4);
-        // ∇C over fluid and boundaries, and the velocity gradient for the correction.
+        // ∇C over fluid and boundaries, and the velocity gradient of the fluid alone for the
+        // correction (see `Shifting`).
         let mut grad_c = vec![Vector::<D>::zeros(); n];
         let mut grad_u = vec![Matrix::<D>::zeros(); n];
         let vol = &self.volume;
@@ -866,9 +881,6 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
             pairs.gather(&mut grad_c, |_, j, rij, r| {
                 rij * (p.volume(j) * weight(r) * k.grad_factor(r))
             })?;
-            let mut vol_w = Vec::with_capacity(p.len());
-            p.volumes_into(&mut vol_w);
-            operators::vector_gradient(&pairs, k, &vol_w, u, &p.velocity, &mut grad_u)?;
         }
         operators::correct_vector_gradient(&self.correction, &mut grad_u)?;
         let limit = shifting.max_shift * h;
@@ -890,9 +902,25 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
                 dr
             })
             .collect();
+        // First-order velocity correction, kept within the neighbours' range.
+        let corrected: Vec<Vector<D>> = (0..n)
+            .into_par_iter()
+            .map(|i| {
+                let mut v = u[i] + grad_u[i] * shifts[i];
+                for c in 0..D {
+                    let (lo, hi) = list
+                        .neighbours(i)
+                        .iter()
+                        .map(|&j| u[j as usize][c])
+                        .fold((u[i][c], u[i][c]), |(lo, hi), x| (lo.min(x), hi.max(x)));
+                    v[c] = v[c].clamp(lo, hi);
+                }
+                v
+            })
+            .collect();
         for i in 0..n {
             let dr = shifts[i];
-            fluid.particles.velocity[i] += grad_u[i] * dr;
+            fluid.particles.velocity[i] = corrected[i];
             fluid.particles.position[i] = periodicity.wrap(&(fluid.particles.position[i] + dr));
         }
         Ok(())
