@@ -1,7 +1,8 @@
 //! # floe-coupling — the multi-physics time loop
 //!
-//! [`Simulation`] owns a fluid (`floe-isph`) with its solver, fixed wall sets and any number
-//! of structures (`floe-elastic`: rigid or elastic bodies behind the
+//! [`Simulation`] owns a fluid (`floe-isph`) with its solver, wall sets (fixed, or moving
+//! with a prescribed [`Motion`](floe_elastic::Motion), [`SimulationBuilder::moving_wall`]) and
+//! any number of structures (`floe-elastic`: rigid or elastic bodies behind the
 //! [`Structure`](floe_elastic::Structure) trait) and advances them together, one partitioned
 //! step at a time (`DESIGN.md`, "One coupled step"; PHYSICS.md §5): the structures enter the
 //! fluid's pressure Poisson equation as moving boundaries, the fluid writes their boundary
@@ -10,7 +11,7 @@
 //! [`interface_viscous_force`]), and each structure then advances over the
 //! fluid's `Δt` in its own sub-steps. [`Observer`]s see the whole state after each step.
 //!
-//! Not yet here (issue 6): heat and the conversion of melted ice into water, prescribed wall motions.
+//! Not yet here (issue 6): heat and the conversion of melted ice into water.
 
 #![warn(missing_docs)]
 

@@ -2,7 +2,7 @@
 //! and the per-step [`StepReport`] (`DESIGN.md`, "One coupled step"; PHYSICS.md §5).
 
 use crate::{Error, Module, Result};
-use floe_elastic::Structure;
+use floe_elastic::{Motion, Structure};
 use floe_isph::{Boundary, Fluid, Isph};
 use floe_kernel::{CellGrid, Kernel, NeighbourList, Pairs, ParticleSet, Periodicity, Vector};
 
@@ -61,8 +61,10 @@ pub struct StepReport<const D: usize> {
 pub struct Modules {
     /// Fluid particles.
     pub fluid_particles: usize,
-    /// Number of fixed wall sets.
+    /// Number of wall sets (fixed or moving).
     pub wall_sets: usize,
+    /// How many of them move with a prescribed [`Motion`].
+    pub moving_walls: usize,
     /// Wall particles over all sets.
     pub wall_particles: usize,
     /// Number of structures (rigid or elastic).
@@ -75,8 +77,12 @@ impl std::fmt::Display for Modules {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(
             f,
-            "fluid: {} particles; walls: {} sets, {} particles; structures: {}",
-            self.fluid_particles, self.wall_sets, self.wall_particles, self.structures
+            "fluid: {} particles; walls: {} sets ({} moving), {} particles; structures: {}",
+            self.fluid_particles,
+            self.wall_sets,
+            self.moving_walls,
+            self.wall_particles,
+            self.structures
         )?;
         if self.structures > 0 {
             write!(f, " ({} particles)", self.structure_particles)?;
@@ -87,14 +93,74 @@ impl std::fmt::Display for Modules {
     }
 }
 
-/// A fixed wall set: particles the fluid treats as boundary, and their extrapolated
-/// pressures (written by the fluid each step).
-#[derive(Debug, Clone)]
+/// A wall set: particles the fluid treats as boundary, and their extrapolated pressures
+/// (written by the fluid each step). A fixed wall keeps its particles where they were
+/// given; a moving one ([`SimulationBuilder::moving_wall`]) follows its [`Motion`].
+#[derive(Debug)]
 pub struct WallSet<const D: usize> {
-    /// The wall particles (velocities are the walls' own, usually zero).
+    /// The wall particles: positions and velocities at the current time (a fixed wall keeps
+    /// the velocities it was given, usually zero).
     pub particles: ParticleSet<D>,
     /// Pressure of each wall particle after the last step (Pa).
     pub pressure: Vec<f64>,
+    motion: Option<WallMotion<D>>,
+}
+
+/// The prescribed motion of a moving wall set, with its particles' reference positions and
+/// their mean acceleration over the last step.
+struct WallMotion<const D: usize> {
+    motion: Box<dyn Motion<D>>,
+    /// Reference positions `X` of the particles (as handed to the builder).
+    reference: Vec<Vector<D>>,
+    /// `(v(t + Δt) − v(t))/Δt` of each particle over the last step.
+    acceleration: Vec<Vector<D>>,
+}
+
+impl<const D: usize> std::fmt::Debug for WallMotion<D> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("WallMotion")
+            .field("particles", &self.reference.len())
+            .finish_non_exhaustive()
+    }
+}
+
+impl<const D: usize> WallSet<D> {
+    /// Whether the set moves with a prescribed motion.
+    pub fn is_moving(&self) -> bool {
+        self.motion.is_some()
+    }
+
+    /// The reference positions `X` of a moving set's particles (the positions handed to
+    /// [`SimulationBuilder::moving_wall`]); `None` for a fixed set.
+    pub fn reference_positions(&self) -> Option<&[Vector<D>]> {
+        self.motion.as_ref().map(|m| m.reference.as_slice())
+    }
+
+    /// A moving set's acceleration over the last step, `(v(t + Δt) − v(t))/Δt` per particle
+    /// (what the fluid's wall condition used); `None` for a fixed set.
+    pub fn acceleration(&self) -> Option<&[Vector<D>]> {
+        self.motion.as_ref().map(|m| m.acceleration.as_slice())
+    }
+
+    /// Moves a moving set to time `t` (positions and velocities from the motion) and records
+    /// the mean acceleration since the last call, `(v(t) − v_old)/dt`. Fixed sets are left.
+    fn move_to(&mut self, t: f64, dt: f64) {
+        if let Some(m) = &mut self.motion {
+            let p = &mut self.particles;
+            for (((x, v), a), x0) in p
+                .position
+                .iter_mut()
+                .zip(p.velocity.iter_mut())
+                .zip(m.acceleration.iter_mut())
+                .zip(&m.reference)
+            {
+                let v_new = m.motion.velocity(x0, t);
+                *a = (v_new - *v) / dt;
+                *x = m.motion.position(x0, t);
+                *v = v_new;
+            }
+        }
+    }
 }
 
 /// One structure with the coupling's buffers for it.
@@ -137,7 +203,7 @@ pub struct Snapshot<const D: usize> {
 pub struct SimulationBuilder<K: Kernel<D>, const D: usize> {
     isph: Isph<K, D>,
     fluid: Fluid<D>,
-    walls: Vec<ParticleSet<D>>,
+    walls: Vec<(ParticleSet<D>, Option<Box<dyn Motion<D>>>)>,
     structures: Vec<Box<dyn Structure<D>>>,
     max_dt: f64,
     boundary_acceleration: bool,
@@ -185,7 +251,24 @@ impl<K: Kernel<D>, const D: usize> SimulationBuilder<K, D> {
 
     /// Adds a fixed wall set.
     pub fn wall(mut self, particles: ParticleSet<D>) -> Self {
-        self.walls.push(particles);
+        self.walls.push((particles, None));
+        self
+    }
+
+    /// Adds a wall set that moves with the prescribed `motion` (a piston, a shaken tank).
+    ///
+    /// The positions in `particles` are the reference positions `X` of the motion: when the
+    /// simulation is built each particle is placed at `motion.position(X, 0)` with velocity
+    /// `motion.velocity(X, 0)`. At every step (DESIGN.md step 2, before the fluid step) the
+    /// set is moved to `t + Δt`, `x = motion.position(X, t + Δt)`,
+    /// `v = motion.velocity(X, t + Δt)`, so the fluid sees the wall where it is at the end of
+    /// the step and with its velocity there (no-slip in the viscous term and the wall's
+    /// `u*_w` in the PPE source, floe-isph). The fluid's wall condition
+    /// `P_w = P_i + ρ₀ (g − a_w)·(r_w − r_i)` gets the wall's mean acceleration over the
+    /// step, `a_w = (v(t + Δt) − v(t))/Δt`, which makes it the hydrostatic balance of the
+    /// wall's own accelerating frame (tested with a heaving tank, `tests/moving_wall.rs`).
+    pub fn moving_wall(mut self, particles: ParticleSet<D>, motion: Box<dyn Motion<D>>) -> Self {
+        self.walls.push((particles, Some(motion)));
         self
     }
 
@@ -207,7 +290,8 @@ impl<K: Kernel<D>, const D: usize> SimulationBuilder<K, D> {
         Modules {
             fluid_particles: self.fluid.particles.len(),
             wall_sets: self.walls.len(),
-            wall_particles: self.walls.iter().map(ParticleSet::len).sum(),
+            moving_walls: self.walls.iter().filter(|(_, m)| m.is_some()).count(),
+            wall_particles: self.walls.iter().map(|(p, _)| p.len()).sum(),
             structures: self.structures.len(),
             structure_particles: self.structures.iter().map(|s| s.len()).sum(),
         }
@@ -234,7 +318,7 @@ impl<K: Kernel<D>, const D: usize> SimulationBuilder<K, D> {
                 rule: "must be > 0",
             });
         }
-        for (i, w) in self.walls.iter().enumerate() {
+        for (i, (w, _)) in self.walls.iter().enumerate() {
             if w.validate().is_err() {
                 return Err(Error::InvalidParameter {
                     name: "wall set (index in value)",
@@ -283,9 +367,29 @@ impl<K: Kernel<D>, const D: usize> SimulationBuilder<K, D> {
             walls: self
                 .walls
                 .into_iter()
-                .map(|p| WallSet {
-                    pressure: vec![0.0; p.len()],
-                    particles: p,
+                .map(|(mut particles, motion)| {
+                    let motion = motion.map(|motion| {
+                        let reference = particles.position.clone();
+                        for ((x, v), x0) in particles
+                            .position
+                            .iter_mut()
+                            .zip(particles.velocity.iter_mut())
+                            .zip(&reference)
+                        {
+                            *x = motion.position(x0, 0.0);
+                            *v = motion.velocity(x0, 0.0);
+                        }
+                        WallMotion {
+                            motion,
+                            acceleration: vec![Vector::zeros(); reference.len()],
+                            reference,
+                        }
+                    });
+                    WallSet {
+                        pressure: vec![0.0; particles.len()],
+                        particles,
+                        motion,
+                    }
                 })
                 .collect(),
             solids,
@@ -302,9 +406,11 @@ impl<K: Kernel<D>, const D: usize> SimulationBuilder<K, D> {
     }
 }
 
-/// A fluid (with its [`Isph`] solver), fixed wall sets and any number of structures advanced
-/// together, one coupled step at a time (`DESIGN.md`, "One coupled step", PHYSICS.md §5):
+/// A fluid (with its [`Isph`] solver), wall sets (fixed or moving) and any number of
+/// structures advanced together, one coupled step at a time (`DESIGN.md`, "One coupled
+/// step", PHYSICS.md §5):
 ///
+/// 0. moving wall sets are moved to `t + Δt` ([`SimulationBuilder::moving_wall`]);
 /// 1. each structure is handed to the fluid as a moving [`Boundary`]: its current positions
 ///    and velocities (and, if [`SimulationBuilder::boundary_acceleration`] is on, its
 ///    acceleration `(vⁿ − vⁿ⁻¹)/Δtⁿ⁻¹` of the last step);
@@ -517,6 +623,10 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
     fn advance(&mut self, dt: f64, limit: DtLimit) -> Result<StepReport<D>> {
         let (step, time) = (self.steps, self.time);
         let rho0 = self.isph.params().rest_density;
+        // 0. Prescribed wall motions to t + dt.
+        for w in &mut self.walls {
+            w.move_to(time + dt, dt);
+        }
         // 1. The solids as moving boundaries: current positions and velocities, the body's
         //    volumes at the fluid's density.
         for s in &mut self.solids {
@@ -538,7 +648,7 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
             for w in &mut self.walls {
                 boundaries.push(Boundary {
                     particles: &w.particles,
-                    acceleration: None,
+                    acceleration: w.motion.as_ref().map(|m| m.acceleration.as_slice()),
                     pressure: &mut w.pressure,
                 });
             }
