@@ -9,6 +9,8 @@ pub enum Module {
     Structure(usize),
     /// The coupling itself (interface forces, neighbour search between sets).
     Interface,
+    /// Heat conduction (`floe-heat`).
+    Heat,
 }
 
 impl std::fmt::Display for Module {
@@ -17,6 +19,7 @@ impl std::fmt::Display for Module {
             Module::Fluid => write!(f, "fluid"),
             Module::Structure(i) => write!(f, "structure {i}"),
             Module::Interface => write!(f, "fluid–structure interface"),
+            Module::Heat => write!(f, "heat"),
         }
     }
 }
@@ -73,6 +76,18 @@ pub enum Error {
         module: Module,
         /// The SPH core's error.
         source: floe_kernel::Error,
+    },
+    /// Heat conduction failed during a step.
+    #[error("step {step} (t = {time} s), {module}: {source}")]
+    Heat {
+        /// Step number (0-based) of the failed step.
+        step: u64,
+        /// Simulated time at the start of the failed step (s).
+        time: f64,
+        /// Always [`Module::Heat`].
+        module: Module,
+        /// The heat solver's error.
+        source: floe_heat::Error,
     },
     /// An observer failed.
     #[error("step {step} (t = {time} s): observer {index} failed: {message}")]

@@ -3,6 +3,7 @@
 
 use crate::{Error, Module, Result};
 use floe_elastic::{Motion, Structure};
+use floe_heat::{Heat, ThermalMaterial, ThermalSet};
 use floe_isph::{Boundary, Fluid, Isph};
 use floe_kernel::{CellGrid, Kernel, NeighbourList, Pairs, ParticleSet, Periodicity, Vector};
 
@@ -53,6 +54,13 @@ pub struct StepReport<const D: usize> {
     /// Total of the pairwise opposite forces on the fluid particles, `Σ_f F_f` (N). With
     /// `force_on_structures` it sums to zero to round-off (Newton's third law).
     pub force_on_fluid: Vector<D>,
+    /// The heat solver's report (its explicit limit, sub-steps or implicit iterations, melted
+    /// mass); `None` with heat off.
+    pub heat: Option<floe_heat::StepReport>,
+    /// Melted structure particles converted into fluid particles in this step.
+    pub converted: usize,
+    /// Their mass (kg; per unit depth in 2-D).
+    pub converted_mass: f64,
 }
 
 /// What a scene switched on, as reported by [`SimulationBuilder::modules`] and
@@ -71,6 +79,13 @@ pub struct Modules {
     pub structures: usize,
     /// Structure particles over all structures.
     pub structure_particles: usize,
+    /// Whether heat conduction is on ([`SimulationBuilder::heat`]).
+    pub heat: bool,
+    /// Structures that take part in heat conduction
+    /// ([`SimulationBuilder::thermal_structure`]).
+    pub thermal_structures: usize,
+    /// How many of those melt (their material melts; melted particles become fluid).
+    pub melting_structures: usize,
 }
 
 impl std::fmt::Display for Modules {
@@ -89,7 +104,15 @@ impl std::fmt::Display for Modules {
         } else {
             write!(f, " (off)")?;
         }
-        write!(f, "; heat: off (not coupled yet)")
+        if self.heat {
+            write!(
+                f,
+                "; heat: on (fluid and {} structures, {} melting into the fluid; walls adiabatic)",
+                self.thermal_structures, self.melting_structures
+            )
+        } else {
+            write!(f, "; heat: off")
+        }
     }
 }
 
@@ -180,6 +203,30 @@ struct Solid<const D: usize> {
     to_fluid: NeighbourList,
     /// Fluid particles → this solid's neighbours.
     from_fluid: NeighbourList,
+    /// The body's thermal state, if it conducts heat.
+    thermal: Option<SolidThermal>,
+}
+
+/// A structure's thermal state: material, specific enthalpy per particle (J/kg) and the
+/// densities `m/V` handed to the heat solver.
+#[derive(Debug)]
+struct SolidThermal {
+    material: Box<dyn ThermalMaterial>,
+    enthalpy: Vec<f64>,
+    density: Vec<f64>,
+}
+
+/// The heat model of a simulation: the solver, the fluid's material and enthalpies, and the
+/// conversions so far.
+#[derive(Debug)]
+struct Thermal<K: Kernel<D>, const D: usize> {
+    solver: Heat<K, D>,
+    fluid_material: Box<dyn ThermalMaterial>,
+    fluid_enthalpy: Vec<f64>,
+    /// Which structure each thermal set after the fluid's is (set `k + 1` ↔ `sets[k]`).
+    sets: Vec<usize>,
+    converted: usize,
+    converted_mass: f64,
 }
 
 /// The state at the start of the last step that was attempted: after a failed step, the
@@ -196,7 +243,14 @@ pub struct Snapshot<const D: usize> {
     pub pressure: Vec<f64>,
     /// Each structure's particles: positions, velocities, masses; densities `m / V`.
     pub structures: Vec<ParticleSet<D>>,
+    /// The fluid's specific enthalpies (J/kg); empty with heat off.
+    pub fluid_enthalpy: Vec<f64>,
+    /// Each structure's specific enthalpies (J/kg); empty for a structure without heat.
+    pub structure_enthalpy: Vec<Vec<f64>>,
 }
+
+/// A thermal law and the initial specific enthalpy of each particle (J/kg).
+type ThermalInit = (Box<dyn ThermalMaterial>, Vec<f64>);
 
 /// Builds a [`Simulation`]: a fluid with its solver, then any number of wall sets and
 /// structures. [`modules`](Self::modules) tells what the scene switched on.
@@ -204,7 +258,8 @@ pub struct SimulationBuilder<K: Kernel<D>, const D: usize> {
     isph: Isph<K, D>,
     fluid: Fluid<D>,
     walls: Vec<(ParticleSet<D>, Option<Box<dyn Motion<D>>>)>,
-    structures: Vec<Box<dyn Structure<D>>>,
+    structures: Vec<(Box<dyn Structure<D>>, Option<ThermalInit>)>,
+    heat: Option<(Heat<K, D>, ThermalInit)>,
     max_dt: f64,
     boundary_acceleration: bool,
     relaxation: f64,
@@ -218,6 +273,7 @@ impl<K: Kernel<D>, const D: usize> SimulationBuilder<K, D> {
             fluid,
             walls: Vec::new(),
             structures: Vec::new(),
+            heat: None,
             max_dt: f64::INFINITY,
             boundary_acceleration: false,
             relaxation: 1.0,
@@ -275,7 +331,41 @@ impl<K: Kernel<D>, const D: usize> SimulationBuilder<K, D> {
     /// Adds a structure (a [`RigidBody`](floe_elastic::RigidBody), an
     /// [`ElasticBody`](floe_elastic::ElasticBody) or any other [`Structure`]).
     pub fn structure(mut self, body: Box<dyn Structure<D>>) -> Self {
-        self.structures.push(body);
+        self.structures.push((body, None));
+        self
+    }
+
+    /// Adds a structure that conducts heat: `material` is its thermal law and `enthalpy` the
+    /// specific enthalpy of each of its particles (J/kg, e.g.
+    /// `vec![ice.enthalpy(-1.0, 0.0); n]`). Needs [`heat`](Self::heat). If the material
+    /// melts ([`ThermalMaterial::melts`], e.g. [`MeltingSolid::ice`](floe_heat::MeltingSolid::ice)),
+    /// a particle whose liquid fraction reaches `φ ≥ 1` leaves the structure and becomes a
+    /// fluid particle (see [`Simulation`], step 6). The material must share the fluid's
+    /// enthalpy reference (the floe-heat presets do: `e = 0` for ice at 0 °C), so that a
+    /// melted particle keeps its enthalpy as it joins the fluid.
+    pub fn thermal_structure(
+        mut self,
+        body: Box<dyn Structure<D>>,
+        material: Box<dyn ThermalMaterial>,
+        enthalpy: Vec<f64>,
+    ) -> Self {
+        self.structures.push((body, Some((material, enthalpy))));
+        self
+    }
+
+    /// Switches heat conduction on (PHYSICS.md §3, eqs. 11–12 as corrected there): `solver`
+    /// conducts heat across the fluid (thermal law `fluid_material`, specific enthalpy
+    /// `fluid_enthalpy` per fluid particle, J/kg) and the structures added with
+    /// [`thermal_structure`](Self::thermal_structure). Walls and the other structures take
+    /// no part: they are adiabatic, an insulated tank. The solver's kernel should be the
+    /// fluid's (its support sets the reach of the conduction sum).
+    pub fn heat(
+        mut self,
+        solver: Heat<K, D>,
+        fluid_material: Box<dyn ThermalMaterial>,
+        fluid_enthalpy: Vec<f64>,
+    ) -> Self {
+        self.heat = Some((solver, (fluid_material, fluid_enthalpy)));
         self
     }
 
@@ -293,7 +383,14 @@ impl<K: Kernel<D>, const D: usize> SimulationBuilder<K, D> {
             moving_walls: self.walls.iter().filter(|(_, m)| m.is_some()).count(),
             wall_particles: self.walls.iter().map(|(p, _)| p.len()).sum(),
             structures: self.structures.len(),
-            structure_particles: self.structures.iter().map(|s| s.len()).sum(),
+            structure_particles: self.structures.iter().map(|(s, _)| s.len()).sum(),
+            heat: self.heat.is_some(),
+            thermal_structures: self.structures.iter().filter(|(_, t)| t.is_some()).count(),
+            melting_structures: self
+                .structures
+                .iter()
+                .filter(|(_, t)| t.as_ref().is_some_and(|(m, _)| m.melts()))
+                .count(),
         }
     }
 
@@ -337,8 +434,24 @@ impl<K: Kernel<D>, const D: usize> SimulationBuilder<K, D> {
                 source,
             })
         };
+        if let Some((_, (_, e))) = &self.heat
+            && e.len() != self.fluid.particles.len()
+        {
+            return Err(Error::InvalidParameter {
+                name: "fluid_enthalpy (its length in value)",
+                value: e.len() as f64,
+                rule: "one enthalpy per fluid particle",
+            });
+        }
+        if self.heat.is_none() && modules.thermal_structures > 0 {
+            return Err(Error::InvalidParameter {
+                name: "thermal_structure (count in value)",
+                value: modules.thermal_structures as f64,
+                rule: "thermal structures need heat switched on (SimulationBuilder::heat)",
+            });
+        }
         let mut solids = Vec::with_capacity(self.structures.len());
-        for (i, body) in self.structures.into_iter().enumerate() {
+        for (i, (body, thermal)) in self.structures.into_iter().enumerate() {
             if body.is_empty() {
                 return Err(Error::InvalidParameter {
                     name: "structure (index in value)",
@@ -347,6 +460,15 @@ impl<K: Kernel<D>, const D: usize> SimulationBuilder<K, D> {
                 });
             }
             let n = body.len();
+            if let Some((_, e)) = &thermal
+                && e.len() != n
+            {
+                return Err(Error::InvalidParameter {
+                    name: "thermal_structure enthalpy (structure index in value)",
+                    value: i as f64,
+                    rule: "one enthalpy per structure particle",
+                });
+            }
             solids.push(Solid {
                 body,
                 view: ParticleSet::new(),
@@ -358,8 +480,23 @@ impl<K: Kernel<D>, const D: usize> SimulationBuilder<K, D> {
                 grid: grid(0)?,
                 to_fluid: NeighbourList::new(),
                 from_fluid: NeighbourList::new(),
+                thermal: thermal.map(|(material, enthalpy)| SolidThermal {
+                    material,
+                    enthalpy,
+                    density: Vec::new(),
+                }),
             });
         }
+        let thermal = self
+            .heat
+            .map(|(solver, (fluid_material, fluid_enthalpy))| Thermal {
+                solver,
+                fluid_material,
+                fluid_enthalpy,
+                sets: Vec::new(),
+                converted: 0,
+                converted_mass: 0.0,
+            });
         Ok(Simulation {
             fluid_grid: grid(0)?,
             isph: self.isph,
@@ -393,6 +530,7 @@ impl<K: Kernel<D>, const D: usize> SimulationBuilder<K, D> {
                 })
                 .collect(),
             solids,
+            thermal,
             fluid_force: Vec::new(),
             max_dt: self.max_dt,
             boundary_acceleration: self.boundary_acceleration,
@@ -419,15 +557,25 @@ impl<K: Kernel<D>, const D: usize> SimulationBuilder<K, D> {
 /// 3. interface forces on the solid particles: pressure ([`interface_pressure_force`],
 ///    eq. 13) and viscous ([`interface_viscous_force`], eq. 14), pairwise opposite;
 /// 4. each structure advances over the same `Δt` in its own sub-steps under those forces;
-/// 5. observers ([`run`](Self::run)).
+/// 5. heat, if on ([`SimulationBuilder::heat`]): the enthalpy of the fluid and the thermal
+///    structures advances over `Δt` at the end-of-step positions (floe-heat's [`Heat::step`]:
+///    explicit sub-steps at its stability limit, or implicit); walls are adiabatic;
+/// 6. melting conversion: every particle of a melting structure with liquid fraction
+///    `φ ≥ 1` leaves its structure and becomes a fluid particle at its position with its
+///    mass, velocity and specific enthalpy, at the fluid's rest density (volume `m/ρ₀`):
+///    mass, momentum and enthalpy are moved, not changed; [`StepReport::converted`] counts
+///    them;
+/// 7. observers ([`run`](Self::run)).
 ///
-/// The fluid's `Δt` drives the loop. Partitioned, explicit coupling: the fluid step sees
-/// the solids fixed in their current state; the solids then follow.
+/// The fluid's `Δt` drives the loop; structures and heat sub-step within it. Partitioned,
+/// explicit coupling: the fluid step sees the solids fixed in their current state; the
+/// solids then follow.
 pub struct Simulation<K: Kernel<D>, const D: usize> {
     isph: Isph<K, D>,
     fluid: Fluid<D>,
     walls: Vec<WallSet<D>>,
     solids: Vec<Solid<D>>,
+    thermal: Option<Thermal<K, D>>,
     fluid_grid: CellGrid<D>,
     /// Per fluid particle, the sum of the interface forces the solids exert on it.
     fluid_force: Vec<Vector<D>>,
@@ -530,6 +678,61 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
         &self.fluid_force
     }
 
+    /// The heat solver; `None` with heat off.
+    pub fn heat(&self) -> Option<&Heat<K, D>> {
+        self.thermal.as_ref().map(|t| &t.solver)
+    }
+
+    /// The fluid's thermal law; `None` with heat off.
+    pub fn fluid_material(&self) -> Option<&dyn ThermalMaterial> {
+        self.thermal.as_ref().map(|t| t.fluid_material.as_ref())
+    }
+
+    /// The fluid particles' specific enthalpies (J/kg); `None` with heat off.
+    pub fn fluid_enthalpy(&self) -> Option<&[f64]> {
+        self.thermal.as_ref().map(|t| t.fluid_enthalpy.as_slice())
+    }
+
+    /// Structure `i`'s thermal law; `None` if it takes no part in heat conduction.
+    pub fn structure_material(&self, i: usize) -> Option<&dyn ThermalMaterial> {
+        self.solids
+            .get(i)?
+            .thermal
+            .as_ref()
+            .map(|t| t.material.as_ref())
+    }
+
+    /// Structure `i`'s specific enthalpies (J/kg); `None` if it takes no part in heat
+    /// conduction.
+    pub fn structure_enthalpy(&self, i: usize) -> Option<&[f64]> {
+        self.solids
+            .get(i)?
+            .thermal
+            .as_ref()
+            .map(|t| t.enthalpy.as_slice())
+    }
+
+    /// Total enthalpy `Σ m e` of the fluid and the thermal structures (J; per unit depth in
+    /// 2-D), summed in index order; `None` with heat off. Walls are adiabatic, so in an
+    /// insulated tank it is constant up to round-off, melting conversions included.
+    pub fn thermal_energy(&self) -> Option<f64> {
+        let th = self.thermal.as_ref()?;
+        let dot = |m: &[f64], e: &[f64]| m.iter().zip(e).map(|(m, e)| m * e).sum::<f64>();
+        let solids: f64 = self
+            .solids
+            .iter()
+            .filter_map(|s| Some(dot(s.body.masses(), &s.thermal.as_ref()?.enthalpy)))
+            .sum();
+        Some(dot(&self.fluid.particles.mass, &th.fluid_enthalpy) + solids)
+    }
+
+    /// Structure particles converted into fluid particles so far, and their mass (kg).
+    pub fn converted(&self) -> (usize, f64) {
+        self.thermal
+            .as_ref()
+            .map_or((0, 0.0), |t| (t.converted, t.converted_mass))
+    }
+
     /// Simulated time (s).
     pub fn time(&self) -> f64 {
         self.time
@@ -568,6 +771,18 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
             set.density.clear();
             set.density
                 .extend(b.masses().iter().zip(b.volumes()).map(|(m, v)| m / v));
+        }
+        match &self.thermal {
+            Some(th) => s.fluid_enthalpy.clone_from(&th.fluid_enthalpy),
+            None => s.fluid_enthalpy.clear(),
+        }
+        s.structure_enthalpy
+            .resize_with(self.solids.len(), Vec::new);
+        for (e, solid) in s.structure_enthalpy.iter_mut().zip(&self.solids) {
+            match &solid.thermal {
+                Some(t) => e.clone_from(&t.enthalpy),
+                None => e.clear(),
+            }
         }
     }
 
@@ -705,6 +920,24 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
                 *a = (v - v0) / dt;
             }
         }
+        // 5. Heat over the fluid and the thermal structures; 6. melted particles to the fluid.
+        let heat = self.conduct(dt).map_err(|source| Error::Heat {
+            step,
+            time,
+            module: Module::Heat,
+            source,
+        })?;
+        let (converted, converted_mass) = if heat.is_some() {
+            self.convert_melted()
+                .map_err(|(i, source)| Error::Structure {
+                    step,
+                    time,
+                    module: Module::Structure(i),
+                    source,
+                })?
+        } else {
+            (0, 0.0)
+        };
         self.steps += 1;
         self.time += dt;
         Ok(StepReport {
@@ -716,7 +949,115 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
             max_substeps,
             force_on_structures: on_solids,
             force_on_fluid: on_fluid,
+            heat,
+            converted,
+            converted_mass,
         })
+    }
+
+    /// Heat conduction over `dt` across the fluid and the thermal structures (walls and the
+    /// other structures adiabatic), with neighbour lists for the current positions; `None`
+    /// with heat off.
+    fn conduct(&mut self, dt: f64) -> floe_heat::Result<Option<floe_heat::StepReport>> {
+        let Some(th) = &mut self.thermal else {
+            return Ok(None);
+        };
+        let mut sets = Vec::with_capacity(1 + self.solids.len());
+        sets.push(ThermalSet::new(
+            &self.fluid.particles,
+            &mut th.fluid_enthalpy,
+            th.fluid_material.as_ref(),
+        ));
+        th.sets.clear();
+        for (i, s) in self.solids.iter_mut().enumerate() {
+            let Solid {
+                body,
+                thermal: Some(t),
+                ..
+            } = s
+            else {
+                continue;
+            };
+            t.density.clear();
+            t.density
+                .extend(body.masses().iter().zip(body.volumes()).map(|(m, v)| m / v));
+            th.sets.push(i);
+            sets.push(ThermalSet {
+                position: body.positions(),
+                mass: body.masses(),
+                density: &t.density,
+                enthalpy: &mut t.enthalpy,
+                material: t.material.as_ref(),
+                boundary: floe_heat::ThermalBoundary::Conducting,
+                heat_input: None,
+            });
+        }
+        th.solver.update_neighbours(&sets)?;
+        th.solver.step(&mut sets, dt).map(Some)
+    }
+
+    /// Moves the particles the heat solver found melted (`φ ≥ 1`) from their structures to
+    /// the fluid: each becomes a fluid particle at its position, with its velocity, mass,
+    /// specific enthalpy and boundary pressure (the PPE's warm start), at the fluid's rest
+    /// density (so its volume is `m/ρ₀`). Mass, momentum `Σ m v` and enthalpy `Σ m e` move
+    /// unchanged; the structure keeps its other particles with their velocities. A structure
+    /// whose particles have all melted leaves the simulation (the structures after it move
+    /// down one index). Returns the number converted and their mass; on a removal error, the
+    /// structure's index and its error.
+    fn convert_melted(
+        &mut self,
+    ) -> std::result::Result<(usize, f64), (usize, floe_elastic::Error)> {
+        let Some(th) = &mut self.thermal else {
+            return Ok((0, 0.0));
+        };
+        let rho0 = self.isph.params().rest_density;
+        let (mut count, mut mass) = (0, 0.0);
+        let mut gone = Vec::new();
+        let melted = th.solver.melted();
+        let mut start = 0;
+        while start < melted.len() {
+            let set = melted[start].set;
+            let end = start + melted[start..].partition_point(|r| r.set == set);
+            let (group, next) = (&melted[start..end], end);
+            start = next;
+            // Set 0 is the fluid; set k + 1 is structure th.sets[k].
+            let Some(&i) = set.checked_sub(1).and_then(|k| th.sets.get(k)) else {
+                continue;
+            };
+            let s = &mut self.solids[i];
+            let Some(t) = &mut s.thermal else { continue };
+            let indices: Vec<usize> = group.iter().map(|r| r.particle).collect();
+            let body = s.body.as_ref();
+            for &a in &indices {
+                let m = body.masses()[a];
+                self.fluid
+                    .particles
+                    .push(body.positions()[a], body.velocities()[a], m, rho0);
+                self.fluid.pressure.push(s.pressure[a]);
+                self.fluid.free_surface.push(false);
+                self.fluid_force.push(Vector::zeros());
+                th.fluid_enthalpy.push(t.enthalpy[a]);
+                count += 1;
+                mass += m;
+            }
+            if indices.len() == body.len() {
+                gone.push(i);
+                continue;
+            }
+            s.body.remove_particles(&indices).map_err(|e| (i, e))?;
+            remove_sorted(&mut t.enthalpy, &indices);
+            remove_sorted(&mut s.pressure, &indices);
+            remove_sorted(&mut s.acceleration, &indices);
+            remove_sorted(&mut s.force, &indices);
+            remove_sorted(&mut s.applied, &indices);
+        }
+        for &i in gone.iter().rev() {
+            self.solids.remove(i);
+        }
+        th.solver.record_converted_mass(mass);
+        th.converted += count;
+        th.converted_mass += mass;
+        Ok((count, mass))
     }
 
     /// Computes the interface force on every solid particle and the opposite sums on the
@@ -803,6 +1144,18 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
     }
 }
 
+/// Removes the elements at `indices` (ascending, no duplicates) from `v`, keeping the order
+/// of the others.
+fn remove_sorted<T>(v: &mut Vec<T>, indices: &[usize]) {
+    let (mut k, mut i) = (0, 0);
+    v.retain(|_| {
+        let drop = indices.get(k) == Some(&i);
+        k += usize::from(drop);
+        i += 1;
+        !drop
+    });
+}
+
 /// `Vec::clone_from_slice` that resizes first (allocation-free once the size is reached).
 trait CloneFromResized<T> {
     fn clone_from_slice_resized(&mut self, src: &[T]);
@@ -825,7 +1178,108 @@ fn copy_set<const D: usize>(dst: &mut ParticleSet<D>, src: &ParticleSet<D>) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use approx::assert_relative_eq;
     use floe_kernel::CubicSpline;
+
+    /// Totals `(particles, Σ m, Σ m v, Σ m e)` over the fluid and the structures.
+    fn books(sim: &Simulation<CubicSpline<2>, 2>) -> (usize, f64, Vector<2>, f64) {
+        let f = &sim.fluid.particles;
+        let mut n = f.len();
+        let mut m: f64 = f.mass.iter().sum();
+        let mut p = f
+            .mass
+            .iter()
+            .zip(&f.velocity)
+            .fold(Vector::<2>::zeros(), |s, (m, v)| s + v * *m);
+        for s in &sim.solids {
+            let b = s.body.as_ref();
+            n += b.len();
+            m += b.masses().iter().sum::<f64>();
+            p = b
+                .masses()
+                .iter()
+                .zip(b.velocities())
+                .fold(p, |s, (m, v)| s + v * *m);
+        }
+        (n, m, p, sim.thermal_energy().unwrap())
+    }
+
+    /// The conversion moves mass, momentum and enthalpy from a spinning, drifting rigid ice
+    /// body to the fluid: the melted particles (a third of the body, `e > L`) join the fluid
+    /// with their velocities, the survivors keep theirs; a body whose particles all melt
+    /// leaves the simulation. Checked against the totals before and after, to round-off.
+    #[test]
+    fn conversion_moves_mass_momentum_and_enthalpy_to_the_fluid() {
+        use floe_elastic::{Constraint, RigidBody};
+        use floe_heat::{HeatParams, MeltingSolid, SinglePhase};
+        use floe_isph::{ConjugateGradient, FluidParams};
+        use floe_kernel::lattice;
+        let dx = 0.01;
+        let kernel = CubicSpline::<2>::new(1.3 * dx).unwrap();
+        let isph = Isph::new(
+            kernel,
+            FluidParams::water(),
+            Periodicity::none(),
+            Box::new(ConjugateGradient::default()),
+        )
+        .unwrap();
+        let water = lattice::fill_box(Vector::zeros(), Vector::<2>::new(0.1, 0.03), dx).unwrap();
+        let fluid = Fluid::new(ParticleSet::from_lattice(water, dx, 1000.0).unwrap()).unwrap();
+        let nf = fluid.particles.len();
+        let (h2o, ice) = (SinglePhase::water(), MeltingSolid::ice());
+        let body = |lo: f64| {
+            let points = lattice::fill_box(
+                Vector::<2>::new(lo, 0.1),
+                Vector::<2>::new(lo + 0.03, 0.13),
+                dx,
+            )
+            .unwrap();
+            let mut b =
+                RigidBody::from_lattice(points, dx, 917.0, Constraint::Free, Vector::zeros())
+                    .unwrap();
+            b.set_centre_velocity(Vector::<2>::new(0.3, -0.2));
+            b.set_angular_velocity(nalgebra::Vector3::new(0.0, 0.0, 2.0));
+            b
+        };
+        let (a, b) = (body(0.0), body(0.2));
+        // Body a: its first row (3 of 9 particles) melted with 100 J/kg to spare; body b: all.
+        let melted = ice.enthalpy(0.0, 1.0) + 100.0;
+        let mut e_a = vec![ice.enthalpy(-1.0, 0.0); 9];
+        e_a[..3].fill(melted);
+        let heat = Heat::new(kernel, HeatParams::default(), Periodicity::none()).unwrap();
+        let mut sim = SimulationBuilder::new(isph, fluid)
+            .thermal_structure(Box::new(a), Box::new(ice.clone()), e_a)
+            .thermal_structure(Box::new(b), Box::new(ice.clone()), vec![melted; 9])
+            .heat(
+                heat,
+                Box::new(h2o.clone()),
+                vec![h2o.enthalpy(20.0, 1.0); nf],
+            )
+            .build()
+            .unwrap();
+        let survivors: Vec<Vector<2>> = sim.solids[0].body.velocities()[3..].to_vec();
+        let before = books(&sim);
+        // A heat step too short to change any enthalpy noticeably lists the melted particles.
+        sim.conduct(1e-12).unwrap();
+        let (count, mass) = sim.convert_melted().unwrap();
+        let after = books(&sim);
+        assert_eq!(
+            (count, sim.solids.len(), sim.fluid.particles.len()),
+            (12, 1, nf + 12)
+        );
+        assert_eq!(before.0, after.0);
+        assert_relative_eq!(mass, 12.0 * 917.0 * dx * dx, max_relative = 1e-14);
+        assert_relative_eq!(before.1, after.1, max_relative = 1e-14);
+        assert_relative_eq!(before.2, after.2, epsilon = 1e-15, max_relative = 1e-13);
+        assert_relative_eq!(before.3, after.3, max_relative = 1e-13);
+        // The rigid body recomputes its survivors' velocities from its new centre: equal to
+        // round-off.
+        for (v, v0) in sim.solids[0].body.velocities().iter().zip(&survivors) {
+            assert_relative_eq!(v, v0, epsilon = 1e-15);
+        }
+        let e = sim.fluid_enthalpy().unwrap();
+        assert!(e[nf..].iter().all(|&e| (e - melted).abs() < 1e-6));
+    }
 
     /// Both pair forces are exactly (bit for bit) opposite when the pair is swapped, and the
     /// viscous one is a drag: it opposes the solid particle's velocity relative to the fluid.
