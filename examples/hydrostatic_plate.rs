@@ -1,0 +1,70 @@
+//! The hydrostatic plate of O'Connor & Rogers (2021): a 2 m water column on an elastic plate
+//! 1 m × 0.05 m clamped at both ends (ρ_s = 2700 kg/m³, E = 67.5 GPa, ν = 0.3), at several
+//! resolutions; mid-span deflection averaged over t ∈ [0.25, 0.5] s against plate theory
+//! (−7.06·10⁻⁵ m).
+//!
+//! ```text
+//! cargo run --release --example hydrostatic_plate -- [N_THICK=3,4,6] [RELAXATION=0.2] [T_END=0.5] [OUT_DIR]
+//! ```
+//! `N_THICK` is a comma-separated list of particles through the plate. Writes
+//! `deflection_<n>.csv` (t, mid-span deflection, interface force over the column's weight,
+//! solid sub-steps) per resolution and `summary.csv` (resolution, mean deflection, error,
+//! particles, steps, wall time). Without relaxation (`RELAXATION=1`) the explicit coupling
+//! blows up at 3 particles across (t ≈ 0.4 s).
+
+mod common;
+
+use floe::coupling::cases::{HydrostaticPlate, hydrostatic_plate};
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let list: String = common::arg(0, "N_THICK", "3,4,6".to_string())?;
+    let relaxation: f64 = common::arg(1, "RELAXATION", 0.2)?;
+    let t_end: f64 = common::arg(2, "T_END", 0.5)?;
+    let out = common::out_dir(3, "out/hydrostatic_plate")?;
+    let theory = HydrostaticPlate::theory();
+    let mut summary = Vec::new();
+    for n in list.split(',') {
+        let n_thick: usize = n.trim().parse()?;
+        let run = hydrostatic_plate(&HydrostaticPlate {
+            n_thick,
+            t_end,
+            relaxation,
+        })?;
+        let mean = run.mean_deflection(0.25, 0.5);
+        let error = mean / theory - 1.0;
+        println!(
+            "{n_thick} across (Δx = {:.4} m, {} fluid, {} plate particles): mean deflection \
+             {mean:.4e} m vs {theory:.4e} m ({:+.2}%), {} steps, {:.1} s",
+            run.dx,
+            run.particles.0,
+            run.particles.1,
+            100.0 * error,
+            run.samples.len(),
+            run.wall_seconds
+        );
+        common::write_csv(
+            &out.join(format!("deflection_{n_thick}.csv")),
+            "t,deflection,force_over_weight,substeps",
+            run.samples.iter().map(|s| {
+                format!(
+                    "{:.6},{:.6e},{:.6},{}",
+                    s.t, s.deflection, s.force_over_weight, s.substeps
+                )
+            }),
+        )?;
+        summary.push(format!(
+            "{n_thick},{:.5},{relaxation},{mean:.6e},{theory:.6e},{error:.5},{},{},{},{:.2}",
+            run.dx,
+            run.particles.0,
+            run.particles.1,
+            run.samples.len(),
+            run.wall_seconds
+        ));
+    }
+    common::write_csv(
+        &out.join("summary.csv"),
+        "n_thick,dx,relaxation,mean_deflection,theory,relative_error,fluid_particles,plate_particles,steps,wall_s",
+        summary,
+    )?;
+    Ok(())
+}
