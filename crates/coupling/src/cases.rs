@@ -124,6 +124,89 @@ impl<K: Kernel<2>> Observer<K, 2> for Recorder {
     }
 }
 
+/// A 2-D tank of water at rest, ready for a [`SimulationBuilder`]: the fluid's solver, the
+/// water and the wall particles.
+#[derive(Debug)]
+pub struct Tank {
+    /// The fluid's solver: [`FluidParams::water`] with the artificial viscosity of
+    /// [`ArtificialViscosity::for_depth`] (free-surface stability), M4 kernel `h = 1.3 Δx`,
+    /// `ConjugateGradient::default()` pressure solve.
+    pub isph: Isph<CubicSpline<2>, 2>,
+    /// The water (ρ = 1000 kg/m³, pressure 0).
+    pub fluid: Fluid<2>,
+    /// Three layers of wall particles (ρ = 1000 kg/m³).
+    pub walls: ParticleSet<2>,
+    /// The kernel (for the structures and the heat solver of the scene).
+    pub kernel: CubicSpline<2>,
+}
+
+/// The [`Tank`] of water filling `[0, width] × [0, depth]` on the lattice of spacing `dx`
+/// except where `solid` holds, with three wall layers beside it up to the height `top` and,
+/// if `floor`, under it.
+///
+/// # Errors
+/// [`Error::InvalidParameter`](crate::Error) naming `dx` if no lattice, kernel or solver can
+/// be made from these sizes.
+pub fn water_tank(
+    width: f64,
+    depth: f64,
+    top: f64,
+    dx: f64,
+    floor: bool,
+    solid: impl Fn(&Vector<2>) -> bool,
+) -> Result<Tank> {
+    let bad = || crate::Error::InvalidParameter {
+        name: "dx",
+        value: dx,
+        rule: "no tank scene can be built with this spacing and these sizes",
+    };
+    let water = lattice::fill_region(
+        Vector::<2>::zeros(),
+        Vector::<2>::new(width, depth),
+        dx,
+        |p| !solid(p),
+    )
+    .map_err(|_| bad())?;
+    let t = 3.0 * dx;
+    let lowest = if floor { -t } else { 0.0 };
+    let walls = lattice::fill_region(
+        Vector::<2>::new(-t, lowest),
+        Vector::<2>::new(width + t, top),
+        dx,
+        |p| p[0] < 0.0 || p[0] > width || p[1] < 0.0,
+    )
+    .map_err(|_| bad())?;
+    let mut params = FluidParams::<2>::water();
+    params.artificial_viscosity = Some(ArtificialViscosity::for_depth(9.81, depth));
+    let kernel = CubicSpline::<2>::new(1.3 * dx).map_err(|_| bad())?;
+    let isph = Isph::new(
+        kernel,
+        params,
+        Periodicity::none(),
+        Box::new(ConjugateGradient::default()),
+    )
+    .map_err(|_| bad())?;
+    let fluid = Fluid::new(ParticleSet::from_lattice(water, dx, 1000.0).map_err(|_| bad())?)
+        .map_err(|_| bad())?;
+    let walls = ParticleSet::from_lattice(walls, dx, 1000.0).map_err(|_| bad())?;
+    Ok(Tank {
+        isph,
+        fluid,
+        walls,
+        kernel,
+    })
+}
+
+/// A structure's construction error as a step-0 error of structure `index`.
+fn structure_error(index: usize) -> impl Fn(floe_elastic::Error) -> crate::Error {
+    move |source| crate::Error::Structure {
+        step: 0,
+        time: 0.0,
+        module: crate::Module::Structure(index),
+        source,
+    }
+}
+
 /// Runs the floating box: a tank `tank_width` wide with `depth` of water (three wall
 /// layers), the box centred, released at rest at `initial_draft`, water at rest with the
 /// artificial viscosity of [`ArtificialViscosity::for_depth`] (free-surface stability),
@@ -146,21 +229,14 @@ pub fn floating_box(case: &FloatingBox) -> Result<FloatingBoxRun> {
         value,
         rule: "the floating-box scene could not be built from this value",
     };
-    let water = lattice::fill_region(
-        Vector::<2>::zeros(),
-        Vector::<2>::new(case.tank_width, case.depth),
+    let tank = water_tank(
+        case.tank_width,
+        case.depth,
+        case.depth + bh + 4.0 * dx,
         dx,
-        |p| !in_box(p),
-    )
-    .map_err(|_| bad("n_depth", case.n_depth as f64))?;
-    let t = 3.0 * dx;
-    let walls = lattice::fill_region(
-        Vector::<2>::new(-t, -t),
-        Vector::<2>::new(case.tank_width + t, case.depth + bh + 4.0 * dx),
-        dx,
-        |p| p[0] < 0.0 || p[0] > case.tank_width || p[1] < 0.0,
-    )
-    .map_err(|_| bad("tank_width", case.tank_width))?;
+        true,
+        in_box,
+    )?;
     let box_points = lattice::fill_box(
         Vector::<2>::new(cx - 0.5 * bw, bottom),
         Vector::<2>::new(cx + 0.5 * bw, bottom + bh),
@@ -168,45 +244,19 @@ pub fn floating_box(case: &FloatingBox) -> Result<FloatingBoxRun> {
     )
     .map_err(|_| bad("size", bw))?;
     let n_box = box_points.len();
-    let mut params = FluidParams::<2>::water();
-    params.artificial_viscosity = Some(ArtificialViscosity::for_depth(9.81, case.depth));
-    let g = params.gravity;
-    let fluid_err = |source| crate::Error::Fluid {
-        step: 0,
-        time: 0.0,
-        module: crate::Module::Fluid,
-        source,
-    };
-    let kernel = CubicSpline::<2>::new(1.3 * dx).map_err(|_| bad("n_depth", dx))?;
-    let isph = Isph::new(
-        kernel,
-        params,
-        Periodicity::none(),
-        Box::new(ConjugateGradient::default()),
-    )
-    .map_err(fluid_err)?;
-    let fluid =
-        Fluid::new(ParticleSet::from_lattice(water, dx, rho).map_err(|_| bad("n_depth", dx))?)
-            .map_err(fluid_err)?;
-    let n_fluid = fluid.particles.len();
+    let g = tank.isph.params().gravity;
+    let n_fluid = tank.fluid.particles.len();
     let constraint = if case.free {
         Constraint::Free
     } else {
         Constraint::HeaveOnly
     };
     let density = case.density_ratio * rho;
-    let body =
-        RigidBody::from_lattice(box_points, dx, density, constraint, g).map_err(|source| {
-            crate::Error::Structure {
-                step: 0,
-                time: 0.0,
-                module: crate::Module::Structure(0),
-                source,
-            }
-        })?;
+    let body = RigidBody::from_lattice(box_points, dx, density, constraint, g)
+        .map_err(structure_error(0))?;
     let weight = body.mass() * g.norm();
-    let mut sim = SimulationBuilder::new(isph, fluid)
-        .wall(ParticleSet::from_lattice(walls, dx, rho).map_err(|_| bad("n_depth", dx))?)
+    let mut sim = SimulationBuilder::new(tank.isph, tank.fluid)
+        .wall(tank.walls)
         .structure(Box::new(body))
         .force_relaxation(case.relaxation)
         .build()?;
@@ -352,64 +402,31 @@ pub fn hydrostatic_plate(case: &HydrostaticPlate) -> Result<HydrostaticPlateRun>
     let dx = thick / case.n_thick as f64;
     let rho = 1000.0;
     let clamp = 3.0 * dx;
-    let water = lattice::fill_box(Vector::<2>::zeros(), Vector::<2>::new(l, depth), dx)
-        .map_err(|_| bad("n_thick", case.n_thick as f64))?;
-    let walls = lattice::fill_region(
-        Vector::<2>::new(-clamp, 0.0),
-        Vector::<2>::new(l + clamp, depth + 4.0 * dx),
-        dx,
-        |p| p[0] < 0.0 || p[0] > l,
-    )
-    .map_err(|_| bad("n_thick", case.n_thick as f64))?;
+    let tank = water_tank(l, depth, depth + 4.0 * dx, dx, false, |_| false)?;
     let plate = lattice::fill_box(
         Vector::<2>::new(-clamp, -thick),
         Vector::<2>::new(l + clamp, 0.0),
         dx,
     )
     .map_err(|_| bad("n_thick", case.n_thick as f64))?;
-    let structure_err = |source| crate::Error::Structure {
-        step: 0,
-        time: 0.0,
-        module: crate::Module::Structure(0),
-        source,
-    };
-    let fluid_err = |source| crate::Error::Fluid {
-        step: 0,
-        time: 0.0,
-        module: crate::Module::Fluid,
-        source,
-    };
-    let kernel = CubicSpline::<2>::new(1.3 * dx).map_err(|_| bad("n_thick", dx))?;
     let model = SaintVenantKirchhoff::new(Material {
         youngs_modulus: 67.5e9,
         poisson_ratio: 0.3,
         density: 2700.0,
     })
-    .map_err(structure_err)?;
+    .map_err(structure_error(0))?;
     let mut body =
-        ElasticBody::from_lattice(plate, dx, model, kernel, ElasticParams::with_gravity())
-            .map_err(structure_err)?;
+        ElasticBody::from_lattice(plate, dx, model, tank.kernel, ElasticParams::with_gravity())
+            .map_err(structure_error(0))?;
     body.clamp(|x| x[0] < 0.0 || x[0] > l);
     let reference = body.reference_positions().to_vec();
     let mid: Vec<usize> = (0..reference.len())
         .filter(|&i| (reference[i][0] - 0.5 * l).abs() <= 0.5 * dx + 1e-12)
         .collect();
     let n_plate = reference.len();
-    let mut params = FluidParams::<2>::water();
-    params.artificial_viscosity = Some(ArtificialViscosity::for_depth(9.81, depth));
-    let isph = Isph::new(
-        kernel,
-        params,
-        Periodicity::none(),
-        Box::new(ConjugateGradient::default()),
-    )
-    .map_err(fluid_err)?;
-    let fluid =
-        Fluid::new(ParticleSet::from_lattice(water, dx, rho).map_err(|_| bad("n_thick", dx))?)
-            .map_err(fluid_err)?;
-    let n_fluid = fluid.particles.len();
-    let mut sim = SimulationBuilder::new(isph, fluid)
-        .wall(ParticleSet::from_lattice(walls, dx, rho).map_err(|_| bad("n_thick", dx))?)
+    let n_fluid = tank.fluid.particles.len();
+    let mut sim = SimulationBuilder::new(tank.isph, tank.fluid)
+        .wall(tank.walls)
         .structure(Box::new(body))
         .force_relaxation(case.relaxation)
         .build()?;
@@ -479,4 +496,165 @@ pub fn heave_period_estimate(case: &FloatingBox) -> f64 {
     let added = 0.5 * c_a * rho * std::f64::consts::PI * (0.5 * b).powi(2);
     let mass = case.density_ratio * rho * b * h;
     std::f64::consts::TAU * ((mass + added) / (rho * g * b)).sqrt()
+}
+
+/// An ice block held in still warm water in an insulated tank (issue 6, "melting block"):
+/// tank `0.08 m` wide with `0.04 m` of water, the block `0.02 m × 0.036 m` with its bottom
+/// `0.02 m` below the surface (so its top `0.016 m` is dry), held fixed
+/// (`Constraint::Fixed`, ρ = 917 kg/m³), water at `water_temperature`, the block at its
+/// initial temperature and liquid fraction ([`MeltingSolid::ice`](floe_heat::MeltingSolid)
+/// and [`SinglePhase::water`](floe_heat::SinglePhase) with their common enthalpy reference),
+/// walls adiabatic, the default [`HeatParams`](floe_heat::HeatParams) (explicit, harmonic
+/// conductivity mean).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MeltingBlock {
+    /// Particle spacing (m); the geometry is in multiples of 2 mm.
+    pub dx: f64,
+    /// Water temperature (°C).
+    pub water_temperature: f64,
+    /// Initial temperature of the block (°C).
+    pub ice_temperature: f64,
+    /// Initial liquid fraction of the block (used where the temperature is the melting
+    /// point).
+    pub ice_liquid_fraction: f64,
+    /// Simulated time (s).
+    pub t_end: f64,
+}
+
+/// Geometry of [`MeltingBlock`]: tank width, water depth, block lower and upper corners (m).
+pub const MELTING_BLOCK: (f64, f64, [f64; 2], [f64; 2]) = (0.08, 0.04, [0.03, 0.02], [0.05, 0.056]);
+
+/// One sample of a [`MeltingBlock`] run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MeltSample {
+    /// Time (s).
+    pub t: f64,
+    /// Particles converted so far.
+    pub converted: usize,
+    /// Melted mass (kg/m): converted plus `Σ m φ` of the block's particles (floe-heat).
+    pub melted_mass: f64,
+    /// `(E − E₀)/E₀` of the total enthalpy `Σ m e`.
+    pub energy_error: f64,
+    /// `(M − M₀)/M₀` of the total mass.
+    pub mass_error: f64,
+    /// Fluid plus block particles.
+    pub particles: usize,
+}
+
+/// Result of [`melting_block`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct MeltingBlockRun {
+    /// Mass of the block at the start (kg/m).
+    pub block_mass: f64,
+    /// Block particles at the start.
+    pub block_particles: usize,
+    /// One sample per step.
+    pub samples: Vec<MeltSample>,
+    /// Where each converted particle was when it joined the fluid.
+    pub converted_at: Vec<Vector<2>>,
+    /// Wall time (s).
+    pub wall_seconds: f64,
+}
+
+struct MeltRecorder {
+    mass0: f64,
+    energy0: f64,
+    samples: Vec<MeltSample>,
+    converted_at: Vec<Vector<2>>,
+}
+
+/// Particles and total mass of the fluid and the structures.
+fn particle_totals<K: Kernel<2>>(sim: &Simulation<K, 2>) -> (usize, f64) {
+    let f = &sim.fluid().particles;
+    (0..sim.n_structures())
+        .filter_map(|i| sim.structure(i))
+        .fold((f.len(), f.mass.iter().sum()), |(n, m), s| {
+            (n + s.len(), m + s.masses().iter().sum::<f64>())
+        })
+}
+
+impl<K: Kernel<2>> Observer<K, 2> for MeltRecorder {
+    fn observe(
+        &mut self,
+        sim: &Simulation<K, 2>,
+        report: &StepReport<2>,
+    ) -> std::result::Result<(), String> {
+        let (particles, mass) = particle_totals(sim);
+        let energy = sim.thermal_energy().ok_or("heat is off")?;
+        if report.converted > 0 {
+            // Converted particles are appended to the fluid.
+            let x = &sim.fluid().particles.position;
+            self.converted_at
+                .extend_from_slice(&x[x.len() - report.converted..]);
+        }
+        self.samples.push(MeltSample {
+            t: report.time,
+            converted: sim.converted().0,
+            melted_mass: report.heat.ok_or("no heat report")?.melted_mass,
+            energy_error: (energy - self.energy0) / self.energy0,
+            mass_error: (mass - self.mass0) / self.mass0,
+            particles,
+        });
+        Ok(())
+    }
+}
+
+/// Runs the melting block (M4 kernel `h = 1.3 Δx` for fluid and heat, the artificial
+/// viscosity of [`ArtificialViscosity::for_depth`]).
+///
+/// # Errors
+/// Scene construction errors and any step error.
+pub fn melting_block(case: &MeltingBlock) -> Result<MeltingBlockRun> {
+    use floe_heat::{Heat, HeatParams, MeltingSolid, SinglePhase, ThermalMaterial};
+    let start = std::time::Instant::now();
+    let (width, depth, lo, hi) = MELTING_BLOCK;
+    let dx = case.dx;
+    let bad = |name: &'static str, value: f64| crate::Error::InvalidParameter {
+        name,
+        value,
+        rule: "the melting-block scene could not be built from this value",
+    };
+    let in_block = |p: &Vector<2>| p[0] > lo[0] && p[0] < hi[0] && p[1] > lo[1] && p[1] < hi[1];
+    let tank = water_tank(width, depth, hi[1] + 4.0 * dx, dx, true, in_block)?;
+    let block = lattice::fill_box(lo.into(), hi.into(), dx).map_err(|_| bad("dx", dx))?;
+    let n_block = block.len();
+    let n_fluid = tank.fluid.particles.len();
+    let (h2o, ice) = (SinglePhase::water(), MeltingSolid::ice());
+    let g = tank.isph.params().gravity;
+    let body = RigidBody::from_lattice(block, dx, 917.0, Constraint::Fixed, g)
+        .map_err(structure_error(0))?;
+    let heat =
+        Heat::new(tank.kernel, HeatParams::default(), Periodicity::none()).map_err(|source| {
+            crate::Error::Heat {
+                step: 0,
+                time: 0.0,
+                module: crate::Module::Heat,
+                source,
+            }
+        })?;
+    let e_ice = ice.enthalpy(case.ice_temperature, case.ice_liquid_fraction);
+    let e_water = h2o.enthalpy(case.water_temperature, 1.0);
+    let mut sim = SimulationBuilder::new(tank.isph, tank.fluid)
+        .wall(tank.walls)
+        .thermal_structure(Box::new(body), Box::new(ice), vec![e_ice; n_block])
+        .heat(heat, Box::new(h2o), vec![e_water; n_fluid])
+        .build()?;
+    let (_, mass0) = particle_totals(&sim);
+    let block_mass = sim
+        .structure(0)
+        .map_or(0.0, |s| s.masses().iter().sum::<f64>());
+    let mut rec = MeltRecorder {
+        mass0,
+        energy0: sim.thermal_energy().unwrap_or(f64::NAN),
+        samples: Vec::new(),
+        converted_at: Vec::new(),
+    };
+    sim.run(case.t_end, &mut [&mut rec])?;
+    Ok(MeltingBlockRun {
+        block_mass,
+        block_particles: n_block,
+        samples: rec.samples,
+        converted_at: rec.converted_at,
+        wall_seconds: start.elapsed().as_secs_f64(),
+    })
 }

@@ -61,6 +61,11 @@ pub struct StepReport<const D: usize> {
     pub converted: usize,
     /// Their mass (kg; per unit depth in 2-D).
     pub converted_mass: f64,
+    /// Wall time of the structures' advance, all structures (s).
+    pub structure_seconds: f64,
+    /// Wall time of the whole coupled step (s); the fluid's and the heat's shares are in
+    /// their reports.
+    pub step_seconds: f64,
 }
 
 /// What a scene switched on, as reported by [`SimulationBuilder::modules`] and
@@ -836,6 +841,7 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
     }
 
     fn advance(&mut self, dt: f64, limit: DtLimit) -> Result<StepReport<D>> {
+        let started = std::time::Instant::now();
         let (step, time) = (self.steps, self.time);
         let rho0 = self.isph.params().rest_density;
         // 0. Prescribed wall motions to t + dt.
@@ -891,6 +897,7 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
             source,
         })?;
         // 4. Structures advance over dt in their own sub-steps.
+        let structures_started = std::time::Instant::now();
         let mut max_substeps = 0;
         for (i, s) in self.solids.iter_mut().enumerate() {
             let omega = self.relaxation;
@@ -920,6 +927,7 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
                 *a = (v - v0) / dt;
             }
         }
+        let structure_seconds = structures_started.elapsed().as_secs_f64();
         // 5. Heat over the fluid and the thermal structures; 6. melted particles to the fluid.
         let heat = self.conduct(dt).map_err(|source| Error::Heat {
             step,
@@ -952,6 +960,8 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
             heat,
             converted,
             converted_mass,
+            structure_seconds,
+            step_seconds: started.elapsed().as_secs_f64(),
         })
     }
 

@@ -5,10 +5,10 @@
 //! `P = ρ (|g| + a_y) (η(t) − y)`, with `η` the model's `P = 0` level (the mean height of
 //! the free-surface particle centres, which heave with the tank).
 
+use floe_coupling::cases::water_tank;
 use floe_coupling::{Observer, Simulation, SimulationBuilder, StepReport};
 use floe_elastic::HarmonicTranslation;
-use floe_isph::{ArtificialViscosity, ConjugateGradient, Fluid, FluidParams, Isph};
-use floe_kernel::{CubicSpline, ParticleSet, Periodicity, Vector, lattice};
+use floe_kernel::{CubicSpline, Vector};
 
 type V2 = Vector<2>;
 const G: f64 = 9.81;
@@ -92,38 +92,17 @@ impl Observer<CubicSpline<2>, 2> for Deviation {
 }
 
 /// A 0.2 m × 0.1 m tank (three wall layers) whose walls heave as `A (1 − cos ωt)` (at rest at
-/// t = 0) for 1 s (two periods), or stand still for `amplitude = 0`; M4 kernel `h = 1.3 Δx`,
-/// the artificial viscosity of the floating-box runs.
+/// t = 0) for 1 s (two periods), or stand still for `amplitude = 0` ([`water_tank`]: M4
+/// kernel `h = 1.3 Δx`, the artificial viscosity of the floating-box runs).
 fn tank(amplitude: f64) -> Deviation {
-    let water = lattice::fill_box(V2::zeros(), V2::new(WIDTH, DEPTH), DX).unwrap();
-    let t = 3.0 * DX;
-    let walls = lattice::fill_region(
-        V2::new(-t, -t),
-        V2::new(WIDTH + t, DEPTH + 4.0 * DX),
-        DX,
-        |p| p[0] < 0.0 || p[0] > WIDTH || p[1] < 0.0,
-    )
-    .unwrap();
-    let mut params = FluidParams::<2>::water();
-    params.artificial_viscosity = Some(ArtificialViscosity::for_depth(G, DEPTH));
-    let isph = Isph::new(
-        CubicSpline::<2>::new(1.3 * DX).unwrap(),
-        params,
-        Periodicity::none(),
-        Box::new(ConjugateGradient::default()),
-    )
-    .unwrap();
-    let fluid = Fluid::new(ParticleSet::from_lattice(water, DX, RHO).unwrap()).unwrap();
+    let tank = water_tank(WIDTH, DEPTH, DEPTH + 4.0 * DX, DX, true, |_| false).unwrap();
     let motion = HarmonicTranslation {
         amplitude: V2::new(0.0, amplitude),
         omega: OMEGA,
         phase: -std::f64::consts::FRAC_PI_2,
     };
-    let mut sim = SimulationBuilder::new(isph, fluid)
-        .moving_wall(
-            ParticleSet::from_lattice(walls, DX, RHO).unwrap(),
-            Box::new(motion),
-        )
+    let mut sim = SimulationBuilder::new(tank.isph, tank.fluid)
+        .moving_wall(tank.walls, Box::new(motion))
         .build()
         .unwrap();
     assert_eq!(sim.modules().moving_walls, 1);

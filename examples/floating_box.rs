@@ -1,0 +1,105 @@
+//! A 2-D rigid box floating in a tank at rest (issue 6): draft after settling against
+//! Archimedes, and the heave period of its decaying oscillation about equilibrium (the box
+//! is released half a spacing above its floating position) against an added-mass estimate.
+//!
+//! ```text
+//! cargo run --release --example floating_box -- [DENSITY_RATIO=0.5] [N_DEPTH=20] [T_END=3] [RELAXATION=1] [OUT_DIR]
+//! ```
+//! Measured (dev build, issue 6): the box does not oscillate about its equilibrium — after
+//! its first excursion (lowest point at t = 0.34 s at 20 over the depth, 0.37 s at 40, ratio
+//! 0.5; 0.40 s at ratio 0.917) it creeps back over ~2 s without crossing it again, so
+//! `heave_period` finds no period; twice the first excursion's time is 0.68 / 0.73 s
+//! (ratio 0.5, 20 / 40 over the depth) and 0.80 s (0.917) against estimates of 0.79 s and
+//! 0.92 s.
+//!
+//! Writes `draft.csv` (t, draft, height of the box's bottom, vertical force over weight, box speed, Newton residual) and
+//! `summary.csv` (draft vs Archimedes, heave period vs the estimate, cost).
+
+mod common;
+
+use floe::coupling::cases::{FloatingBox, floating_box, heave_period, heave_period_estimate};
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let ratio: f64 = common::arg(0, "DENSITY_RATIO", 0.5)?;
+    let n_depth: usize = common::arg(1, "N_DEPTH", 20)?;
+    let t_end: f64 = common::arg(2, "T_END", 3.0)?;
+    let relaxation: f64 = common::arg(3, "RELAXATION", 1.0)?;
+    let out = common::out_dir(4, "out/floating_box")?;
+    let (width, depth, size) = (0.6, 0.2, (0.2, 0.1));
+    let dx = depth / n_depth as f64;
+    // Released on the lattice with its draft rounded to whole spacings.
+    let initial_draft = (ratio * size.1 / dx).round() * dx;
+    let case = FloatingBox {
+        tank_width: width,
+        depth,
+        size,
+        density_ratio: ratio,
+        initial_draft,
+        n_depth,
+        t_end,
+        free: true,
+        relaxation,
+    };
+    let run = floating_box(&case)?;
+    let settled = |f: fn(&floe::coupling::cases::BoxSample) -> f64| {
+        let v: Vec<f64> = run
+            .samples
+            .iter()
+            .filter(|s| s.t >= 2.0 / 3.0 * t_end)
+            .map(f)
+            .collect();
+        v.iter().sum::<f64>() / v.len() as f64
+    };
+    let draft = settled(|s| s.draft);
+    let period = heave_period(&run.samples, settled(|s| s.bottom));
+    let estimate = heave_period_estimate(&case);
+    // The box is released above its equilibrium: its first excursion ends at the lowest
+    // point after about half a period.
+    let lowest = run.samples.iter().fold((f64::INFINITY, 0.0), |(b, t), s| {
+        if s.bottom < b {
+            (s.bottom, s.t)
+        } else {
+            (b, t)
+        }
+    });
+    println!(
+        "ratio {ratio}, {n_depth} over the depth ({:?} particles): draft {draft:.5} m vs \
+         Archimedes {:.5} m ({:+.2}%); heave period {} vs added-mass estimate {estimate:.4} s \
+         (twice the time of the first excursion's lowest point: {:.4} s); {} steps, {:.1} s",
+        run.particles,
+        run.archimedes,
+        100.0 * (draft / run.archimedes - 1.0),
+        period.map_or("n/a".to_string(), |p| format!(
+            "{p:.4} s ({:+.1}%)",
+            100.0 * (p / estimate - 1.0)
+        )),
+        2.0 * lowest.1,
+        run.samples.len(),
+        run.wall_seconds
+    );
+    common::write_csv(
+        &out.join("draft.csv"),
+        "t,draft,bottom,force_over_weight,box_speed,newton_residual",
+        run.samples.iter().map(|s| {
+            format!(
+                "{:.6},{:.6e},{:.6e},{:.6},{:.4e},{:.2e}",
+                s.t, s.draft, s.bottom, s.force_over_weight, s.box_speed, s.newton_residual
+            )
+        }),
+    )?;
+    common::write_csv(
+        &out.join("summary.csv"),
+        "density_ratio,n_depth,relaxation,draft,archimedes,heave_period,first_excursion_x2,estimate,fluid_particles,box_particles,steps,wall_s",
+        [format!(
+            "{ratio},{n_depth},{relaxation},{draft:.6e},{:.6e},{},{:.5},{estimate:.5},{},{},{},{:.2}",
+            run.archimedes,
+            period.map_or(f64::NAN, |p| p),
+            2.0 * lowest.1,
+            run.particles.0,
+            run.particles.1,
+            run.samples.len(),
+            run.wall_seconds
+        )],
+    )?;
+    Ok(())
+}
