@@ -381,7 +381,7 @@ impl<K: Kernel<2>> Observer<K, 2> for PlateRecorder {
 
 /// Runs the hydrostatic plate: the plate's particles at `x < 0` and `x > L` (three spacings
 /// each side, under the tank's side walls) are clamped; side walls of three layers; the plate
-/// is the tank's floor. Saint-Venant–Kirchhoff plate with the default [`ElasticParams`]
+/// is the tank's floor. Saint-Venant–Kirchhoff plate with the default [`ElasticParams`](floe_elastic::ElasticParams)
 /// (hourglass control, Kelvin–Voigt damping) and gravity; water at rest (pressure 0) with the
 /// artificial viscosity of [`ArtificialViscosity::for_depth`]; M4 kernel `h = 1.3 Δx`.
 ///

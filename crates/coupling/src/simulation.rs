@@ -328,6 +328,29 @@ impl<K: Kernel<D>, const D: usize> SimulationBuilder<K, D> {
     /// `P_w = P_i + ρ₀ (g − a_w)·(r_w − r_i)` gets the wall's mean acceleration over the
     /// step, `a_w = (v(t + Δt) − v(t))/Δt`, which makes it the hydrostatic balance of the
     /// wall's own accelerating frame (tested with a heaving tank, `tests/moving_wall.rs`).
+    ///
+    /// ```
+    /// use floe_coupling::{SimulationBuilder, cases::water_tank};
+    /// use floe_elastic::HarmonicTranslation;
+    /// use floe_kernel::Vector;
+    ///
+    /// // A small tank whose walls and floor heave by 1 mm at 2 Hz.
+    /// let tank = water_tank(0.1, 0.05, 0.1, 0.01, true, |_| false).unwrap();
+    /// let motion = HarmonicTranslation {
+    ///     amplitude: Vector::<2>::new(0.0, 1e-3),
+    ///     omega: 4.0 * std::f64::consts::PI,
+    ///     phase: 0.0,
+    /// };
+    /// let mut sim = SimulationBuilder::new(tank.isph, tank.fluid)
+    ///     .moving_wall(tank.walls, Box::new(motion))
+    ///     .build()
+    ///     .unwrap();
+    /// let report = sim.step().unwrap();
+    /// let wall = &sim.walls()[0];
+    /// let x0 = wall.reference_positions().unwrap()[0];
+    /// let expected = floe_elastic::Motion::position(&motion, &x0, report.time);
+    /// assert_eq!(wall.particles.position[0], expected);
+    /// ```
     pub fn moving_wall(mut self, particles: ParticleSet<D>, motion: Box<dyn Motion<D>>) -> Self {
         self.walls.push((particles, Some(motion)));
         self
