@@ -658,3 +658,164 @@ pub fn melting_block(case: &MeltingBlock) -> Result<MeltingBlockRun> {
         wall_seconds: start.elapsed().as_secs_f64(),
     })
 }
+
+/// The elastic gate of Antoci, Gallati & Sibilla (2007, "Numerical simulation of
+/// fluid–structure interaction by SPH", Computers & Structures 85): a water column
+/// `0.1 m` wide and `0.14 m` high held behind a rubber gate `0.079 m` long and `0.005 m`
+/// thick, clamped at its top and free at its bottom, which the water pushes open; the
+/// water then flows out over the floor. The gate's material is a parameter: the published
+/// values disagree (`E` = 12 MPa with `ν` = 0.4 in the paper, 10 MPa / 0.49 and
+/// 7.8 MPa / 0.47 in later studies); `ρ_s = 1100 kg/m³`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ElasticGate {
+    /// Particles across the gate's thickness (≥ 3).
+    pub n_thick: usize,
+    /// Young's modulus (Pa).
+    pub youngs_modulus: f64,
+    /// Poisson's ratio.
+    pub poisson_ratio: f64,
+    /// Simulated time (s).
+    pub t_end: f64,
+    /// Interface-force relaxation ([`SimulationBuilder::force_relaxation`]).
+    pub relaxation: f64,
+}
+
+/// One sample of an [`ElasticGate`] run: the displacement of the gate's free end (mean of
+/// its lowest row of particles).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GateSample {
+    /// Time (s).
+    pub t: f64,
+    /// Horizontal displacement of the tip (m; positive: opening, downstream).
+    pub dx: f64,
+    /// Vertical displacement of the tip (m; positive: up).
+    pub dy: f64,
+}
+
+/// Result of [`elastic_gate`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct ElasticGateRun {
+    /// One sample per step, up to where the run got.
+    pub samples: Vec<GateSample>,
+    /// The error that stopped the run before `t_end`, if any.
+    pub stopped: Option<String>,
+    /// Fluid and gate particles.
+    pub particles: (usize, usize),
+    /// Wall time (s).
+    pub wall_seconds: f64,
+}
+
+struct GateRecorder {
+    tip: Vec<usize>,
+    reference: Vector<2>,
+    samples: Vec<GateSample>,
+}
+
+impl<K: Kernel<2>> Observer<K, 2> for GateRecorder {
+    fn observe(
+        &mut self,
+        sim: &Simulation<K, 2>,
+        report: &StepReport<2>,
+    ) -> std::result::Result<(), String> {
+        let x = sim.structure(0).ok_or("no gate")?.positions();
+        let tip =
+            self.tip.iter().fold(Vector::<2>::zeros(), |s, &i| s + x[i]) / self.tip.len() as f64;
+        let d = tip - self.reference;
+        self.samples.push(GateSample {
+            t: report.time,
+            dx: d[0],
+            dy: d[1],
+        });
+        Ok(())
+    }
+}
+
+/// Runs the elastic gate: the water on `[0, 0.1] × [0, 0.14]`, a wall at its left and a floor
+/// from `x = −3Δx` to `0.5 m` (three layers), the gate at `x ∈ [0.1, 0.105]` from the floor up
+/// to `0.079 m` and clamped above that over three spacings, a wall above the clamp; the gate
+/// Saint-Venant–Kirchhoff with the default [`ElasticParams`](floe_elastic::ElasticParams)
+/// and gravity; the water of [`water_tank`]. A step error ends the run early: the samples so
+/// far and the error are returned.
+///
+/// # Errors
+/// Scene construction errors.
+pub fn elastic_gate(case: &ElasticGate) -> Result<ElasticGateRun> {
+    use floe_elastic::{ElasticBody, ElasticParams, Material, SaintVenantKirchhoff};
+    let start = std::time::Instant::now();
+    let (width, height, gate_l, gate_t) = (0.1, 0.14, 0.079, 0.005);
+    let bad = |name: &'static str, value: f64| crate::Error::InvalidParameter {
+        name,
+        value,
+        rule: "the elastic-gate scene could not be built from this value",
+    };
+    if case.n_thick < 3 {
+        return Err(bad("n_thick", case.n_thick as f64));
+    }
+    let dx = gate_t / case.n_thick as f64;
+    let t = 3.0 * dx;
+    let clamp_top = gate_l + t;
+    // The water and its left wall (the tank's right wall is replaced by the gate).
+    let tank = water_tank(width, height, height + 4.0 * dx, dx, false, |_| false)?;
+    let left: Vec<Vector<2>> = tank
+        .walls
+        .position
+        .iter()
+        .copied()
+        .filter(|p| p[0] < 0.0)
+        .collect();
+    let mut walls = lattice::fill_region(
+        Vector::<2>::new(-t, -t),
+        Vector::<2>::new(0.5, height + 4.0 * dx),
+        dx,
+        |p| p[1] < 0.0 || (p[0] > width && p[0] < width + gate_t && p[1] > clamp_top),
+    )
+    .map_err(|_| bad("n_thick", dx))?;
+    walls.extend(left);
+    let gate = lattice::fill_box(
+        Vector::<2>::new(width, 0.0),
+        Vector::<2>::new(width + gate_t, clamp_top),
+        dx,
+    )
+    .map_err(|_| bad("n_thick", dx))?;
+    let model = SaintVenantKirchhoff::new(Material {
+        youngs_modulus: case.youngs_modulus,
+        poisson_ratio: case.poisson_ratio,
+        density: 1100.0,
+    })
+    .map_err(structure_error(0))?;
+    let mut body =
+        ElasticBody::from_lattice(gate, dx, model, tank.kernel, ElasticParams::with_gravity())
+            .map_err(structure_error(0))?;
+    body.clamp(|x| x[1] > gate_l);
+    let reference = body.reference_positions().to_vec();
+    let lowest = reference.iter().map(|x| x[1]).fold(f64::INFINITY, f64::min);
+    let tip: Vec<usize> = (0..reference.len())
+        .filter(|&i| reference[i][1] < lowest + 0.5 * dx)
+        .collect();
+    let tip_reference = tip
+        .iter()
+        .fold(Vector::<2>::zeros(), |s, &i| s + reference[i])
+        / tip.len() as f64;
+    let n_gate = reference.len();
+    let n_fluid = tank.fluid.particles.len();
+    let mut sim = SimulationBuilder::new(tank.isph, tank.fluid)
+        .wall(ParticleSet::from_lattice(walls, dx, 1000.0).map_err(|_| bad("n_thick", dx))?)
+        .structure(Box::new(body))
+        .force_relaxation(case.relaxation)
+        .build()?;
+    let mut rec = GateRecorder {
+        tip,
+        reference: tip_reference,
+        samples: Vec::new(),
+    };
+    let stopped = sim
+        .run(case.t_end, &mut [&mut rec])
+        .err()
+        .map(|e| e.to_string());
+    Ok(ElasticGateRun {
+        samples: rec.samples,
+        stopped,
+        particles: (n_fluid, n_gate),
+        wall_seconds: start.elapsed().as_secs_f64(),
+    })
+}

@@ -1,0 +1,67 @@
+//! The elastic gate of Antoci, Gallati & Sibilla (2007): a 0.1 m × 0.14 m water column
+//! pushes open a rubber gate 0.079 m × 0.005 m clamped at its top (ρ_s = 1100 kg/m³).
+//! Default material: the paper's own `E = 12 MPa`, `ν = 0.4`. The experiment's gate-tip
+//! peaks, read from the paper's plots, are ≈ 40 mm horizontal and 12–15 mm vertical;
+//! another SPH code gives 45.8 mm / 19.6 mm at E = 7.8 MPa.
+//!
+//! ```text
+//! cargo run --release --example elastic_gate -- [N_THICK=3] [E=12e6] [NU=0.4] [T_END=0.4] [RELAXATION=0.3] [OUT_DIR]
+//! ```
+//! Writes `tip.csv` (t, horizontal and vertical tip displacement) and `summary.csv` (peaks,
+//! how far the run got, the error that stopped it if any, cost).
+
+mod common;
+
+use floe::coupling::cases::{ElasticGate, elastic_gate};
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let n_thick: usize = common::arg(0, "N_THICK", 3)?;
+    let youngs_modulus: f64 = common::arg(1, "E", 12e6)?;
+    let poisson_ratio: f64 = common::arg(2, "NU", 0.4)?;
+    let t_end: f64 = common::arg(3, "T_END", 0.4)?;
+    let relaxation: f64 = common::arg(4, "RELAXATION", 0.3)?;
+    let out = common::out_dir(5, "out/elastic_gate")?;
+    let run = elastic_gate(&ElasticGate {
+        n_thick,
+        youngs_modulus,
+        poisson_ratio,
+        t_end,
+        relaxation,
+    })?;
+    let peak = |f: fn(&floe::coupling::cases::GateSample) -> f64| {
+        run.samples.iter().map(f).fold(0.0, f64::max)
+    };
+    let (px, py) = (peak(|s| s.dx), peak(|s| s.dy));
+    let reached = run.samples.last().map_or(0.0, |s| s.t);
+    println!(
+        "{n_thick} across, E = {youngs_modulus:.3e} Pa, ν = {poisson_ratio}, ω = {relaxation} \
+         ({:?} particles): reached t = {reached:.4} s; peak tip displacement {:.1} mm \
+         horizontal, {:.1} mm vertical; {:.1} s{}",
+        run.particles,
+        1e3 * px,
+        1e3 * py,
+        run.wall_seconds,
+        run.stopped
+            .as_deref()
+            .map_or(String::new(), |e| format!("; stopped: {e}"))
+    );
+    common::write_csv(
+        &out.join("tip.csv"),
+        "t,dx,dy",
+        run.samples
+            .iter()
+            .map(|s| format!("{:.6},{:.6e},{:.6e}", s.t, s.dx, s.dy)),
+    )?;
+    common::write_csv(
+        &out.join("summary.csv"),
+        "n_thick,E,nu,relaxation,t_end,reached_t,peak_dx,peak_dy,stopped,fluid_particles,gate_particles,wall_s",
+        [format!(
+            "{n_thick},{youngs_modulus},{poisson_ratio},{relaxation},{t_end},{reached:.5},{px:.6e},{py:.6e},\"{}\",{},{},{:.2}",
+            run.stopped.as_deref().unwrap_or("").replace('"', "'"),
+            run.particles.0,
+            run.particles.1,
+            run.wall_seconds
+        )],
+    )?;
+    Ok(())
+}
