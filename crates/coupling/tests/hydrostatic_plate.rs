@@ -14,7 +14,9 @@ use floe_coupling::cases::{HydrostaticPlate, hydrostatic_plate};
 /// `ω = 0.2` (this test) gives −7.002·10⁻⁵ m, −0.81%, with the deflection still oscillating
 /// by about ±1e-4 m (period ≈ 0.08 s) about its mean. With about three oscillations in the
 /// averaging window the mean is uncertain by some 10–20% of the static value, so the 0.81%
-/// is partly fortunate; the tolerance is the 5%.
+/// is partly fortunate: the finer runs of the example `hydrostatic_plate` give +8.39% (4
+/// across) and +7.85% (6 across), outside 5% (docs/ARCHITECTURE.md). The tolerance is the
+/// issue's 5%; a change that moves this coarse run by more fails it.
 #[test]
 fn hydrostatic_plate_mid_span_deflection_matches_plate_theory_within_5_percent() {
     let run = hydrostatic_plate(&HydrostaticPlate {
