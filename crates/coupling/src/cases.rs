@@ -38,6 +38,8 @@ pub struct BoxSample {
     /// centres more than three spacings from the box, where the fluid imposes `P = 0`) minus
     /// the height of the box's bottom (lowest particle centre minus half a spacing).
     pub draft: f64,
+    /// Height of the box's bottom (lowest particle centre minus half a spacing; m).
+    pub bottom: f64,
     /// Vertical interface force on the box over its weight.
     pub force_over_weight: f64,
     /// Largest fluid speed (m/s).
@@ -103,6 +105,7 @@ impl<K: Kernel<2>> Observer<K, 2> for Recorder {
         self.samples.push(BoxSample {
             t: report.time,
             draft: level - bottom,
+            bottom,
             force_over_weight: report.force_on_structures[1] / self.weight,
             max_speed: fluid
                 .particles
@@ -118,6 +121,89 @@ impl<K: Kernel<2>> Observer<K, 2> for Recorder {
             newton_residual: if scale > 0.0 { residual / scale } else { 0.0 },
         });
         Ok(())
+    }
+}
+
+/// A 2-D tank of water at rest, ready for a [`SimulationBuilder`]: the fluid's solver, the
+/// water and the wall particles.
+#[derive(Debug)]
+pub struct Tank {
+    /// The fluid's solver: [`FluidParams::water`] with the artificial viscosity of
+    /// [`ArtificialViscosity::for_depth`] (free-surface stability), M4 kernel `h = 1.3 Δx`,
+    /// `ConjugateGradient::default()` pressure solve.
+    pub isph: Isph<CubicSpline<2>, 2>,
+    /// The water (ρ = 1000 kg/m³, pressure 0).
+    pub fluid: Fluid<2>,
+    /// Three layers of wall particles (ρ = 1000 kg/m³).
+    pub walls: ParticleSet<2>,
+    /// The kernel (for the structures and the heat solver of the scene).
+    pub kernel: CubicSpline<2>,
+}
+
+/// The [`Tank`] of water filling `[0, width] × [0, depth]` on the lattice of spacing `dx`
+/// except where `solid` holds, with three wall layers beside it up to the height `top` and,
+/// if `floor`, under it.
+///
+/// # Errors
+/// [`Error::InvalidParameter`](crate::Error) naming `dx` if no lattice, kernel or solver can
+/// be made from these sizes.
+pub fn water_tank(
+    width: f64,
+    depth: f64,
+    top: f64,
+    dx: f64,
+    floor: bool,
+    solid: impl Fn(&Vector<2>) -> bool,
+) -> Result<Tank> {
+    let bad = || crate::Error::InvalidParameter {
+        name: "dx",
+        value: dx,
+        rule: "no tank scene can be built with this spacing and these sizes",
+    };
+    let water = lattice::fill_region(
+        Vector::<2>::zeros(),
+        Vector::<2>::new(width, depth),
+        dx,
+        |p| !solid(p),
+    )
+    .map_err(|_| bad())?;
+    let t = 3.0 * dx;
+    let lowest = if floor { -t } else { 0.0 };
+    let walls = lattice::fill_region(
+        Vector::<2>::new(-t, lowest),
+        Vector::<2>::new(width + t, top),
+        dx,
+        |p| p[0] < 0.0 || p[0] > width || p[1] < 0.0,
+    )
+    .map_err(|_| bad())?;
+    let mut params = FluidParams::<2>::water();
+    params.artificial_viscosity = Some(ArtificialViscosity::for_depth(9.81, depth));
+    let kernel = CubicSpline::<2>::new(1.3 * dx).map_err(|_| bad())?;
+    let isph = Isph::new(
+        kernel,
+        params,
+        Periodicity::none(),
+        Box::new(ConjugateGradient::default()),
+    )
+    .map_err(|_| bad())?;
+    let fluid = Fluid::new(ParticleSet::from_lattice(water, dx, 1000.0).map_err(|_| bad())?)
+        .map_err(|_| bad())?;
+    let walls = ParticleSet::from_lattice(walls, dx, 1000.0).map_err(|_| bad())?;
+    Ok(Tank {
+        isph,
+        fluid,
+        walls,
+        kernel,
+    })
+}
+
+/// A structure's construction error as a step-0 error of structure `index`.
+fn structure_error(index: usize) -> impl Fn(floe_elastic::Error) -> crate::Error {
+    move |source| crate::Error::Structure {
+        step: 0,
+        time: 0.0,
+        module: crate::Module::Structure(index),
+        source,
     }
 }
 
@@ -143,21 +229,14 @@ pub fn floating_box(case: &FloatingBox) -> Result<FloatingBoxRun> {
         value,
         rule: "the floating-box scene could not be built from this value",
     };
-    let water = lattice::fill_region(
-        Vector::<2>::zeros(),
-        Vector::<2>::new(case.tank_width, case.depth),
+    let tank = water_tank(
+        case.tank_width,
+        case.depth,
+        case.depth + bh + 4.0 * dx,
         dx,
-        |p| !in_box(p),
-    )
-    .map_err(|_| bad("n_depth", case.n_depth as f64))?;
-    let t = 3.0 * dx;
-    let walls = lattice::fill_region(
-        Vector::<2>::new(-t, -t),
-        Vector::<2>::new(case.tank_width + t, case.depth + bh + 4.0 * dx),
-        dx,
-        |p| p[0] < 0.0 || p[0] > case.tank_width || p[1] < 0.0,
-    )
-    .map_err(|_| bad("tank_width", case.tank_width))?;
+        true,
+        in_box,
+    )?;
     let box_points = lattice::fill_box(
         Vector::<2>::new(cx - 0.5 * bw, bottom),
         Vector::<2>::new(cx + 0.5 * bw, bottom + bh),
@@ -165,45 +244,19 @@ pub fn floating_box(case: &FloatingBox) -> Result<FloatingBoxRun> {
     )
     .map_err(|_| bad("size", bw))?;
     let n_box = box_points.len();
-    let mut params = FluidParams::<2>::water();
-    params.artificial_viscosity = Some(ArtificialViscosity::for_depth(9.81, case.depth));
-    let g = params.gravity;
-    let fluid_err = |source| crate::Error::Fluid {
-        step: 0,
-        time: 0.0,
-        module: crate::Module::Fluid,
-        source,
-    };
-    let kernel = CubicSpline::<2>::new(1.3 * dx).map_err(|_| bad("n_depth", dx))?;
-    let isph = Isph::new(
-        kernel,
-        params,
-        Periodicity::none(),
-        Box::new(ConjugateGradient::default()),
-    )
-    .map_err(fluid_err)?;
-    let fluid =
-        Fluid::new(ParticleSet::from_lattice(water, dx, rho).map_err(|_| bad("n_depth", dx))?)
-            .map_err(fluid_err)?;
-    let n_fluid = fluid.particles.len();
+    let g = tank.isph.params().gravity;
+    let n_fluid = tank.fluid.particles.len();
     let constraint = if case.free {
         Constraint::Free
     } else {
         Constraint::HeaveOnly
     };
     let density = case.density_ratio * rho;
-    let body =
-        RigidBody::from_lattice(box_points, dx, density, constraint, g).map_err(|source| {
-            crate::Error::Structure {
-                step: 0,
-                time: 0.0,
-                module: crate::Module::Structure(0),
-                source,
-            }
-        })?;
+    let body = RigidBody::from_lattice(box_points, dx, density, constraint, g)
+        .map_err(structure_error(0))?;
     let weight = body.mass() * g.norm();
-    let mut sim = SimulationBuilder::new(isph, fluid)
-        .wall(ParticleSet::from_lattice(walls, dx, rho).map_err(|_| bad("n_depth", dx))?)
+    let mut sim = SimulationBuilder::new(tank.isph, tank.fluid)
+        .wall(tank.walls)
         .structure(Box::new(body))
         .force_relaxation(case.relaxation)
         .build()?;
@@ -219,6 +272,550 @@ pub fn floating_box(case: &FloatingBox) -> Result<FloatingBoxRun> {
         archimedes: case.density_ratio * bh,
         samples: rec.samples,
         particles: (n_fluid, n_box),
+        wall_seconds: start.elapsed().as_secs_f64(),
+    })
+}
+
+/// The hydrostatic plate of O'Connor & Rogers (2021, "A fluid–structure interaction model
+/// for free-surface flows and flexible structures using smoothed particle hydrodynamics on a
+/// GPU", J. Fluids Struct. 104): a water column `1 m` wide and `2 m` deep resting on an
+/// elastic plate `1 m × 0.05 m` clamped at both ends (`ρ_s = 2700 kg/m³`, `E = 67.5 GPa`,
+/// `ν = 0.3`), both started at rest under gravity. The mid-span deflection oscillates about
+/// the static plate-theory value `w = q L⁴/(384 D)`, `D = E t³/(12 (1 − ν²))`,
+/// `q = g (ρ_f H + ρ_s t)` = −7.06·10⁻⁵ m ([`HydrostaticPlate::theory`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HydrostaticPlate {
+    /// Particles across the plate's thickness (≥ 3, so that the plate is a full boundary
+    /// for the fluid's kernel support `2.6 Δx`).
+    pub n_thick: usize,
+    /// Simulated time (s).
+    pub t_end: f64,
+    /// Interface-force relaxation ([`SimulationBuilder::force_relaxation`]; 1: none).
+    pub relaxation: f64,
+}
+
+/// Span, thickness, water depth and clamp length (m) of [`HydrostaticPlate`].
+const PLATE: (f64, f64, f64) = (1.0, 0.05, 2.0);
+
+impl HydrostaticPlate {
+    /// The plate-theory mid-span deflection `−q L⁴/(384 D)` of a plate clamped at both ends
+    /// under the uniform load `q = g (ρ_f H + ρ_s t)` (m): −7.06·10⁻⁵ m for the paper's
+    /// values (plane strain: `D = E t³/(12 (1 − ν²))`).
+    pub fn theory() -> f64 {
+        let (l, t, depth) = PLATE;
+        let (e, nu, rho_s, rho_f, g) = (67.5e9, 0.3, 2700.0, 1000.0, 9.81);
+        let d = e * t.powi(3) / (12.0 * (1.0 - nu * nu));
+        let q = g * (rho_f * depth + rho_s * t);
+        -q * l.powi(4) / (384.0 * d)
+    }
+}
+
+/// One sample of a [`HydrostaticPlate`] run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlateSample {
+    /// Time (s).
+    pub t: f64,
+    /// Mid-span deflection (m): mean vertical displacement of the plate's particles within
+    /// half a spacing of `x = L/2`.
+    pub deflection: f64,
+    /// Vertical interface force on the plate over the column's weight `ρ_f g H L`.
+    pub force_over_weight: f64,
+    /// Solid sub-steps in the step.
+    pub substeps: usize,
+}
+
+/// Result of [`hydrostatic_plate`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct HydrostaticPlateRun {
+    /// Particle spacing (m).
+    pub dx: f64,
+    /// One sample per step.
+    pub samples: Vec<PlateSample>,
+    /// Fluid and plate particles.
+    pub particles: (usize, usize),
+    /// Wall time (s).
+    pub wall_seconds: f64,
+}
+
+impl HydrostaticPlateRun {
+    /// Mean deflection over the samples with `t ∈ [t0, t1]` (m); NaN if there are none.
+    pub fn mean_deflection(&self, t0: f64, t1: f64) -> f64 {
+        let (s, n) = self
+            .samples
+            .iter()
+            .filter(|s| s.t >= t0 && s.t <= t1)
+            .fold((0.0, 0usize), |(s, n), p| (s + p.deflection, n + 1));
+        s / n as f64
+    }
+}
+
+struct PlateRecorder {
+    mid: Vec<usize>,
+    reference: Vec<Vector<2>>,
+    weight: f64,
+    samples: Vec<PlateSample>,
+}
+
+impl<K: Kernel<2>> Observer<K, 2> for PlateRecorder {
+    fn observe(
+        &mut self,
+        sim: &Simulation<K, 2>,
+        report: &StepReport<2>,
+    ) -> std::result::Result<(), String> {
+        let x = sim.structure(0).ok_or("no plate")?.positions();
+        let deflection = self
+            .mid
+            .iter()
+            .map(|&i| x[i][1] - self.reference[i][1])
+            .sum::<f64>()
+            / self.mid.len() as f64;
+        self.samples.push(PlateSample {
+            t: report.time,
+            deflection,
+            force_over_weight: report.force_on_structures[1] / self.weight,
+            substeps: report.max_substeps,
+        });
+        Ok(())
+    }
+}
+
+/// Runs the hydrostatic plate: the plate's particles at `x < 0` and `x > L` (three spacings
+/// each side, under the tank's side walls) are clamped; side walls of three layers; the plate
+/// is the tank's floor. Saint-Venant–Kirchhoff plate with the default [`ElasticParams`](floe_elastic::ElasticParams)
+/// (hourglass control, Kelvin–Voigt damping) and gravity; water at rest (pressure 0) with the
+/// artificial viscosity of [`ArtificialViscosity::for_depth`]; M4 kernel `h = 1.3 Δx`.
+///
+/// # Errors
+/// Scene construction errors and any step error.
+pub fn hydrostatic_plate(case: &HydrostaticPlate) -> Result<HydrostaticPlateRun> {
+    use floe_elastic::{ElasticBody, ElasticParams, Material, SaintVenantKirchhoff};
+    let start = std::time::Instant::now();
+    let (l, thick, depth) = PLATE;
+    let bad = |name: &'static str, value: f64| crate::Error::InvalidParameter {
+        name,
+        value,
+        rule: "the hydrostatic-plate scene could not be built from this value",
+    };
+    if case.n_thick < 3 {
+        return Err(bad("n_thick", case.n_thick as f64));
+    }
+    let dx = thick / case.n_thick as f64;
+    let rho = 1000.0;
+    let clamp = 3.0 * dx;
+    let tank = water_tank(l, depth, depth + 4.0 * dx, dx, false, |_| false)?;
+    let plate = lattice::fill_box(
+        Vector::<2>::new(-clamp, -thick),
+        Vector::<2>::new(l + clamp, 0.0),
+        dx,
+    )
+    .map_err(|_| bad("n_thick", case.n_thick as f64))?;
+    let model = SaintVenantKirchhoff::new(Material {
+        youngs_modulus: 67.5e9,
+        poisson_ratio: 0.3,
+        density: 2700.0,
+    })
+    .map_err(structure_error(0))?;
+    let mut body =
+        ElasticBody::from_lattice(plate, dx, model, tank.kernel, ElasticParams::with_gravity())
+            .map_err(structure_error(0))?;
+    body.clamp(|x| x[0] < 0.0 || x[0] > l);
+    let reference = body.reference_positions().to_vec();
+    let mid: Vec<usize> = (0..reference.len())
+        .filter(|&i| (reference[i][0] - 0.5 * l).abs() <= 0.5 * dx + 1e-12)
+        .collect();
+    let n_plate = reference.len();
+    let n_fluid = tank.fluid.particles.len();
+    let mut sim = SimulationBuilder::new(tank.isph, tank.fluid)
+        .wall(tank.walls)
+        .structure(Box::new(body))
+        .force_relaxation(case.relaxation)
+        .build()?;
+    let mut rec = PlateRecorder {
+        mid,
+        reference,
+        weight: rho * 9.81 * depth * l,
+        samples: Vec::new(),
+    };
+    sim.run(case.t_end, &mut [&mut rec])?;
+    Ok(HydrostaticPlateRun {
+        dx,
+        samples: rec.samples,
+        particles: (n_fluid, n_plate),
+        wall_seconds: start.elapsed().as_secs_f64(),
+    })
+}
+
+/// The heave period of a [`FloatingBox`] run (s): twice the mean spacing of the first
+/// crossings of the box's bottom through its equilibrium height `equilibrium` (linearly
+/// interpolated between samples), over the first two periods (five crossings) or as many as
+/// there are; `None` with fewer than three crossings.
+pub fn heave_period(samples: &[BoxSample], equilibrium: f64) -> Option<f64> {
+    let mut crossings = Vec::new();
+    for w in samples.windows(2) {
+        let (a, b) = (w[0].bottom - equilibrium, w[1].bottom - equilibrium);
+        if a != 0.0 && a.signum() != b.signum() {
+            crossings.push(w[0].t + (w[1].t - w[0].t) * a / (a - b));
+            if crossings.len() == 5 {
+                break;
+            }
+        }
+    }
+    let n = crossings.len();
+    (n >= 3).then(|| 2.0 * (crossings[n - 1] - crossings[0]) / (n - 1) as f64)
+}
+
+/// The added-mass estimate of a floating box's heave period,
+/// `T = 2π √((M + A₃₃)/C)`, `M = ρ_s B H`, `C = ρ g B` (per unit length), with the
+/// high-frequency added mass of a 2-D rectangle at a free surface: half that of its double
+/// body (beam `B`, height `2T`, `T = (ρ_s/ρ) H` the draft) in an unbounded fluid,
+/// `A₃₃ = ½ C_A ρ π (B/2)²`, `C_A` from the table of DNV-RP-C205 (2010, Table D-1,
+/// rectangle moving normal to its side `2a = B`, `a/b` = 10, 5, 2, 1, 0.5, 0.2, 0.1 →
+/// 1.14, 1.21, 1.36, 1.51, 1.70, 1.98, 2.23), linearly interpolated in `a/b = B/(2T)`.
+/// The high-frequency (`φ = 0` on the free surface) limit neglects wave radiation and the
+/// tank's confinement, both of which change the added mass at the actual frequency.
+pub fn heave_period_estimate(case: &FloatingBox) -> f64 {
+    const TABLE: [(f64, f64); 7] = [
+        (0.1, 2.23),
+        (0.2, 1.98),
+        (0.5, 1.70),
+        (1.0, 1.51),
+        (2.0, 1.36),
+        (5.0, 1.21),
+        (10.0, 1.14),
+    ];
+    let (b, h) = case.size;
+    let (rho, g) = (1000.0, 9.81);
+    let draft = case.density_ratio * h;
+    let ratio = (0.5 * b / draft).clamp(TABLE[0].0, TABLE[6].0);
+    let k = TABLE
+        .windows(2)
+        .position(|w| ratio <= w[1].0)
+        .unwrap_or(TABLE.len() - 2);
+    let ((x0, y0), (x1, y1)) = (TABLE[k], TABLE[k + 1]);
+    let c_a = y0 + (y1 - y0) * (ratio - x0) / (x1 - x0);
+    let added = 0.5 * c_a * rho * std::f64::consts::PI * (0.5 * b).powi(2);
+    let mass = case.density_ratio * rho * b * h;
+    std::f64::consts::TAU * ((mass + added) / (rho * g * b)).sqrt()
+}
+
+/// An ice block held in still warm water in an insulated tank (issue 6, "melting block"):
+/// tank `0.08 m` wide with `0.04 m` of water, the block `0.02 m × 0.036 m` with its bottom
+/// `0.02 m` below the surface (so its top `0.016 m` is dry), held fixed
+/// (`Constraint::Fixed`, ρ = 917 kg/m³), water at `water_temperature`, the block at its
+/// initial temperature and liquid fraction ([`MeltingSolid::ice`](floe_heat::MeltingSolid)
+/// and [`SinglePhase::water`](floe_heat::SinglePhase) with their common enthalpy reference),
+/// walls adiabatic, the default [`HeatParams`](floe_heat::HeatParams) (explicit, harmonic
+/// conductivity mean).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MeltingBlock {
+    /// Particle spacing (m); the geometry is in multiples of 2 mm.
+    pub dx: f64,
+    /// Water temperature (°C).
+    pub water_temperature: f64,
+    /// Initial temperature of the block (°C).
+    pub ice_temperature: f64,
+    /// Initial liquid fraction of the block (used where the temperature is the melting
+    /// point).
+    pub ice_liquid_fraction: f64,
+    /// Simulated time (s).
+    pub t_end: f64,
+}
+
+/// Geometry of [`MeltingBlock`]: tank width, water depth, block lower and upper corners (m).
+pub const MELTING_BLOCK: (f64, f64, [f64; 2], [f64; 2]) = (0.08, 0.04, [0.03, 0.02], [0.05, 0.056]);
+
+/// One sample of a [`MeltingBlock`] run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MeltSample {
+    /// Time (s).
+    pub t: f64,
+    /// Particles converted so far.
+    pub converted: usize,
+    /// Melted mass (kg/m): converted plus `Σ m φ` of the block's particles (floe-heat).
+    pub melted_mass: f64,
+    /// `(E − E₀)/E₀` of the total enthalpy `Σ m e`.
+    pub energy_error: f64,
+    /// `(M − M₀)/M₀` of the total mass.
+    pub mass_error: f64,
+    /// Fluid plus block particles.
+    pub particles: usize,
+}
+
+/// Result of [`melting_block`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct MeltingBlockRun {
+    /// Mass of the block at the start (kg/m).
+    pub block_mass: f64,
+    /// Block particles at the start.
+    pub block_particles: usize,
+    /// One sample per step.
+    pub samples: Vec<MeltSample>,
+    /// Where each converted particle was when it joined the fluid.
+    pub converted_at: Vec<Vector<2>>,
+    /// Wall time (s).
+    pub wall_seconds: f64,
+}
+
+struct MeltRecorder {
+    mass0: f64,
+    energy0: f64,
+    samples: Vec<MeltSample>,
+    converted_at: Vec<Vector<2>>,
+}
+
+/// Particles and total mass of the fluid and the structures.
+fn particle_totals<K: Kernel<2>>(sim: &Simulation<K, 2>) -> (usize, f64) {
+    let f = &sim.fluid().particles;
+    (0..sim.n_structures())
+        .filter_map(|i| sim.structure(i))
+        .fold((f.len(), f.mass.iter().sum()), |(n, m), s| {
+            (n + s.len(), m + s.masses().iter().sum::<f64>())
+        })
+}
+
+impl<K: Kernel<2>> Observer<K, 2> for MeltRecorder {
+    fn observe(
+        &mut self,
+        sim: &Simulation<K, 2>,
+        report: &StepReport<2>,
+    ) -> std::result::Result<(), String> {
+        let (particles, mass) = particle_totals(sim);
+        let energy = sim.thermal_energy().ok_or("heat is off")?;
+        if report.converted > 0 {
+            // Converted particles are appended to the fluid.
+            let x = &sim.fluid().particles.position;
+            self.converted_at
+                .extend_from_slice(&x[x.len() - report.converted..]);
+        }
+        self.samples.push(MeltSample {
+            t: report.time,
+            converted: sim.converted().0,
+            melted_mass: report.heat.ok_or("no heat report")?.melted_mass,
+            energy_error: (energy - self.energy0) / self.energy0,
+            mass_error: (mass - self.mass0) / self.mass0,
+            particles,
+        });
+        Ok(())
+    }
+}
+
+/// Runs the melting block (M4 kernel `h = 1.3 Δx` for fluid and heat, the artificial
+/// viscosity of [`ArtificialViscosity::for_depth`]).
+///
+/// # Errors
+/// Scene construction errors and any step error.
+pub fn melting_block(case: &MeltingBlock) -> Result<MeltingBlockRun> {
+    use floe_heat::{Heat, HeatParams, MeltingSolid, SinglePhase, ThermalMaterial};
+    let start = std::time::Instant::now();
+    let (width, depth, lo, hi) = MELTING_BLOCK;
+    let dx = case.dx;
+    let bad = |name: &'static str, value: f64| crate::Error::InvalidParameter {
+        name,
+        value,
+        rule: "the melting-block scene could not be built from this value",
+    };
+    let in_block = |p: &Vector<2>| p[0] > lo[0] && p[0] < hi[0] && p[1] > lo[1] && p[1] < hi[1];
+    let tank = water_tank(width, depth, hi[1] + 4.0 * dx, dx, true, in_block)?;
+    let block = lattice::fill_box(lo.into(), hi.into(), dx).map_err(|_| bad("dx", dx))?;
+    let n_block = block.len();
+    let n_fluid = tank.fluid.particles.len();
+    let (h2o, ice) = (SinglePhase::water(), MeltingSolid::ice());
+    let g = tank.isph.params().gravity;
+    let body = RigidBody::from_lattice(block, dx, 917.0, Constraint::Fixed, g)
+        .map_err(structure_error(0))?;
+    let heat =
+        Heat::new(tank.kernel, HeatParams::default(), Periodicity::none()).map_err(|source| {
+            crate::Error::Heat {
+                step: 0,
+                time: 0.0,
+                module: crate::Module::Heat,
+                source,
+            }
+        })?;
+    let e_ice = ice.enthalpy(case.ice_temperature, case.ice_liquid_fraction);
+    let e_water = h2o.enthalpy(case.water_temperature, 1.0);
+    let mut sim = SimulationBuilder::new(tank.isph, tank.fluid)
+        .wall(tank.walls)
+        .thermal_structure(Box::new(body), Box::new(ice), vec![e_ice; n_block])
+        .heat(heat, Box::new(h2o), vec![e_water; n_fluid])
+        .build()?;
+    let (_, mass0) = particle_totals(&sim);
+    let block_mass = sim
+        .structure(0)
+        .map_or(0.0, |s| s.masses().iter().sum::<f64>());
+    let mut rec = MeltRecorder {
+        mass0,
+        energy0: sim.thermal_energy().unwrap_or(f64::NAN),
+        samples: Vec::new(),
+        converted_at: Vec::new(),
+    };
+    sim.run(case.t_end, &mut [&mut rec])?;
+    Ok(MeltingBlockRun {
+        block_mass,
+        block_particles: n_block,
+        samples: rec.samples,
+        converted_at: rec.converted_at,
+        wall_seconds: start.elapsed().as_secs_f64(),
+    })
+}
+
+/// The elastic gate of Antoci, Gallati & Sibilla (2007, "Numerical simulation of
+/// fluid–structure interaction by SPH", Computers & Structures 85): a water column
+/// `0.1 m` wide and `0.14 m` high held behind a rubber gate `0.079 m` long and `0.005 m`
+/// thick, clamped at its top and free at its bottom, which the water pushes open; the
+/// water then flows out over the floor. The gate's material is a parameter: the published
+/// values disagree (`E` = 12 MPa with `ν` = 0.4 in the paper, 10 MPa / 0.49 and
+/// 7.8 MPa / 0.47 in later studies); `ρ_s = 1100 kg/m³`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ElasticGate {
+    /// Particles across the gate's thickness (≥ 3).
+    pub n_thick: usize,
+    /// Young's modulus (Pa).
+    pub youngs_modulus: f64,
+    /// Poisson's ratio.
+    pub poisson_ratio: f64,
+    /// Simulated time (s).
+    pub t_end: f64,
+    /// Interface-force relaxation ([`SimulationBuilder::force_relaxation`]).
+    pub relaxation: f64,
+}
+
+/// One sample of an [`ElasticGate`] run: the displacement of the gate's free end (mean of
+/// its lowest row of particles).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GateSample {
+    /// Time (s).
+    pub t: f64,
+    /// Horizontal displacement of the tip (m; positive: opening, downstream).
+    pub dx: f64,
+    /// Vertical displacement of the tip (m; positive: up).
+    pub dy: f64,
+}
+
+/// Result of [`elastic_gate`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct ElasticGateRun {
+    /// One sample per step, up to where the run got.
+    pub samples: Vec<GateSample>,
+    /// The error that stopped the run before `t_end`, if any.
+    pub stopped: Option<String>,
+    /// Fluid and gate particles.
+    pub particles: (usize, usize),
+    /// Wall time (s).
+    pub wall_seconds: f64,
+}
+
+struct GateRecorder {
+    tip: Vec<usize>,
+    reference: Vector<2>,
+    samples: Vec<GateSample>,
+}
+
+impl<K: Kernel<2>> Observer<K, 2> for GateRecorder {
+    fn observe(
+        &mut self,
+        sim: &Simulation<K, 2>,
+        report: &StepReport<2>,
+    ) -> std::result::Result<(), String> {
+        let x = sim.structure(0).ok_or("no gate")?.positions();
+        let tip =
+            self.tip.iter().fold(Vector::<2>::zeros(), |s, &i| s + x[i]) / self.tip.len() as f64;
+        let d = tip - self.reference;
+        self.samples.push(GateSample {
+            t: report.time,
+            dx: d[0],
+            dy: d[1],
+        });
+        Ok(())
+    }
+}
+
+/// Runs the elastic gate: the water on `[0, 0.1] × [0, 0.14]`, a wall at its left and a floor
+/// from `x = −3Δx` to `0.5 m` (three layers), the gate at `x ∈ [0.1, 0.105]` from the floor up
+/// to `0.079 m` and clamped above that over three spacings, a wall above the clamp; the gate
+/// Saint-Venant–Kirchhoff with the default [`ElasticParams`](floe_elastic::ElasticParams)
+/// and gravity; the water of [`water_tank`]. A step error ends the run early: the samples so
+/// far and the error are returned.
+///
+/// # Errors
+/// Scene construction errors.
+pub fn elastic_gate(case: &ElasticGate) -> Result<ElasticGateRun> {
+    use floe_elastic::{ElasticBody, ElasticParams, Material, SaintVenantKirchhoff};
+    let start = std::time::Instant::now();
+    let (width, height, gate_l, gate_t) = (0.1, 0.14, 0.079, 0.005);
+    let bad = |name: &'static str, value: f64| crate::Error::InvalidParameter {
+        name,
+        value,
+        rule: "the elastic-gate scene could not be built from this value",
+    };
+    if case.n_thick < 3 {
+        return Err(bad("n_thick", case.n_thick as f64));
+    }
+    let dx = gate_t / case.n_thick as f64;
+    let t = 3.0 * dx;
+    let clamp_top = gate_l + t;
+    // The water and its left wall (the tank's right wall is replaced by the gate).
+    let tank = water_tank(width, height, height + 4.0 * dx, dx, false, |_| false)?;
+    let left: Vec<Vector<2>> = tank
+        .walls
+        .position
+        .iter()
+        .copied()
+        .filter(|p| p[0] < 0.0)
+        .collect();
+    let mut walls = lattice::fill_region(
+        Vector::<2>::new(-t, -t),
+        Vector::<2>::new(0.5, height + 4.0 * dx),
+        dx,
+        |p| p[1] < 0.0 || (p[0] > width && p[0] < width + gate_t && p[1] > clamp_top),
+    )
+    .map_err(|_| bad("n_thick", dx))?;
+    walls.extend(left);
+    let gate = lattice::fill_box(
+        Vector::<2>::new(width, 0.0),
+        Vector::<2>::new(width + gate_t, clamp_top),
+        dx,
+    )
+    .map_err(|_| bad("n_thick", dx))?;
+    let model = SaintVenantKirchhoff::new(Material {
+        youngs_modulus: case.youngs_modulus,
+        poisson_ratio: case.poisson_ratio,
+        density: 1100.0,
+    })
+    .map_err(structure_error(0))?;
+    let mut body =
+        ElasticBody::from_lattice(gate, dx, model, tank.kernel, ElasticParams::with_gravity())
+            .map_err(structure_error(0))?;
+    body.clamp(|x| x[1] > gate_l);
+    let reference = body.reference_positions().to_vec();
+    let lowest = reference.iter().map(|x| x[1]).fold(f64::INFINITY, f64::min);
+    let tip: Vec<usize> = (0..reference.len())
+        .filter(|&i| reference[i][1] < lowest + 0.5 * dx)
+        .collect();
+    let tip_reference = tip
+        .iter()
+        .fold(Vector::<2>::zeros(), |s, &i| s + reference[i])
+        / tip.len() as f64;
+    let n_gate = reference.len();
+    let n_fluid = tank.fluid.particles.len();
+    let mut sim = SimulationBuilder::new(tank.isph, tank.fluid)
+        .wall(ParticleSet::from_lattice(walls, dx, 1000.0).map_err(|_| bad("n_thick", dx))?)
+        .structure(Box::new(body))
+        .force_relaxation(case.relaxation)
+        .build()?;
+    let mut rec = GateRecorder {
+        tip,
+        reference: tip_reference,
+        samples: Vec::new(),
+    };
+    let stopped = sim
+        .run(case.t_end, &mut [&mut rec])
+        .err()
+        .map(|e| e.to_string());
+    Ok(ElasticGateRun {
+        samples: rec.samples,
+        stopped,
+        particles: (n_fluid, n_gate),
         wall_seconds: start.elapsed().as_secs_f64(),
     })
 }
