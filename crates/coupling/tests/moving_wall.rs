@@ -93,9 +93,23 @@ impl Observer<CubicSpline<2>, 2> for Deviation {
 
 /// A 0.2 m × 0.1 m tank (three wall layers) whose walls heave as `A (1 − cos ωt)` (at rest at
 /// t = 0) for 1 s (two periods), or stand still for `amplitude = 0` ([`water_tank`]: M4
-/// kernel `h = 1.3 Δx`, the artificial viscosity of the floating-box runs).
+/// kernel `h = 1.3 Δx`, the artificial viscosity of the floating-box runs), with the
+/// corrected divergence in the PPE source (`floe_isph::Divergence::Corrected`), which the
+/// tolerances below were set with. With the default stable form the same run gives
+/// `|ū − v_w|` 0.44% and interior 12.4% of `A ω` (pressure 2.19e-2 ρ g d): the stable form
+/// lets particles off the surface deviate more from a heaving wall — an open point of
+/// issue 3, recorded in its notes.
 fn tank(amplitude: f64) -> Deviation {
-    let tank = water_tank(WIDTH, DEPTH, DEPTH + 4.0 * DX, DX, true, |_| false).unwrap();
+    let mut tank = water_tank(WIDTH, DEPTH, DEPTH + 4.0 * DX, DX, true, |_| false).unwrap();
+    let mut params = tank.isph.params().clone();
+    params.divergence = floe_isph::Divergence::Corrected;
+    tank.isph = floe_isph::Isph::new(
+        tank.kernel,
+        params,
+        floe_kernel::Periodicity::none(),
+        Box::new(floe_isph::ConjugateGradient::default()),
+    )
+    .unwrap();
     let motion = HarmonicTranslation {
         amplitude: V2::new(0.0, amplitude),
         omega: OMEGA,

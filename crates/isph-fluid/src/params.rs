@@ -177,7 +177,8 @@ pub struct FluidParams<const D: usize> {
     /// sparser, one-sided neighbourhoods (a surge front, a splash) use the plain operator.
     pub correction_min_eigenvalue: f64,
     /// First-order consistency correction of the PPE Laplacian for the hydrostatic pressure
-    /// gradient `ρ₀ g`: makes the operator exact for it where the support is truncated (free
+    /// gradient of the fluid's mean motion, `ρ₀ (g - ā)` (`ā` its mass-mean acceleration of
+    /// the last step): makes the operator exact for it where the support is truncated (free
     /// surface). Default on: without it the hydrostatic pressure near the surface is ~25% too
     /// high and a tank at rest does not stay at rest.
     pub laplacian_correction: bool,

@@ -105,6 +105,8 @@ pub struct Isph<K: Kernel<D>, const D: usize> {
     scalar: Vec<f64>,
     correction: Vec<Matrix<D>>,
     grad: Vec<Vector<D>>,
+    /// Mass-mean acceleration of the fluid in the last step, for the consistency correction.
+    mean_accel: Vector<D>,
     /// Unit normal of the boundaries seen from each fluid particle (zero away from them).
     wall_normal: Vec<Vector<D>>,
     ppe: PpeSystem,
@@ -143,6 +145,7 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
             correction: Vec::new(),
             grad: Vec::new(),
             wall_normal: Vec::new(),
+            mean_accel: Vector::zeros(),
             ppe: PpeSystem::default(),
         })
     }
@@ -346,6 +349,20 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
                 .wrap(&(x[i] + (u_old[i] + u_new) * (0.5 * dt)));
             u_old[i] = u_new;
         }
+
+        let total: f64 = fluid.particles.mass.iter().sum();
+        self.mean_accel = if total > 0.0 {
+            fluid
+                .particles
+                .mass
+                .iter()
+                .zip(&self.accel)
+                .map(|(m, a)| a * *m)
+                .sum::<Vector<D>>()
+                / total
+        } else {
+            Vector::zeros()
+        };
 
         // 5. No-penetration safeguard, particle shifting, boundary pressures and checks.
         if self.params.no_penetration {
@@ -607,11 +624,13 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
         }
         // Consistency correction: for a linear field Σ_j c_ij (P_i - P_j) = -m_i·∇P with
         // m_i = Σ_j c_ij (r_j - r_i), non-zero where the support is truncated (free surface).
-        // Adding m_i·ρ₀g makes the operator exact there for the hydrostatic pressure, without
-        // breaking the matrix's symmetry. Wall neighbours count in m_i: their Neumann terms
-        // are linear extensions too. (With the last step's ∇P in place of ρ₀g the correction
-        // is an explicit feedback of the pressure on itself: it fed energy into the dam break
-        // at the surge front, 20 across blew up at T = 2.35; with ρ₀g it completes.)
+        // Adding m_i·ρ₀(g - ā), with ā the fluid's mass-mean acceleration of the last step,
+        // makes the operator exact there for the hydrostatic pressure of the fluid's mean
+        // motion (a heaving tank), without breaking the matrix's symmetry. Wall neighbours
+        // count in m_i: their Neumann terms are linear extensions too. (With each particle's
+        // last ∇P in place of ρ₀(g - ā) the correction is an explicit feedback of the
+        // pressure on itself: it fed energy into the dam break at the surge front, 20 across
+        // blew up at T = 2.35.)
         if self.params.laplacian_correction {
             let mut m = vec![Vector::<D>::zeros(); n];
             pairs.gather(&mut m, |i, j, rij, r| {
@@ -624,7 +643,7 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
                     -rij * coefficient(mass[i], p.mass[j], p.density[j], r)
                 })?;
             }
-            let hydrostatic = g * rho0;
+            let hydrostatic = (g - self.mean_accel) * rho0;
             for (b, m) in self.scalar.iter_mut().zip(&m) {
                 *b -= m.dot(&hydrostatic);
             }
