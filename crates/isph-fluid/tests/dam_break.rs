@@ -43,8 +43,8 @@ fn rms(history: &[(f64, f64)], reference: &[(f64, f64)], shift: f64) -> f64 {
 /// column is released at once here, the experiment's gate took a finite time to open), and
 /// the mechanical energy `Σ m (|u|²/2 + g y)` never rises more than 1% above its initial
 /// value (a viscous flow between walls at rest can only lose it; the allowance covers the
-/// first-order time-integration error of the gravity work; measured: it never rose above
-/// its initial value). Before the stable divergence (`floe_isph::Divergence`) this case
+/// first-order time-integration error of the gravity work; measured: at most +0.02%).
+/// Before the stable divergence (`floe_isph::Divergence`) this case
 /// blew up at T ≈ 2 with its energy multiplied.
 #[test]
 fn martin_moyce_surge_front() {
