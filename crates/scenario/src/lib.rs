@@ -1,9 +1,12 @@
 //! # floe-scenario — scenes, geometry, motions, probes and output
 //!
-//! *Skeleton: this crate is being built (issue 7).* It will hold what users touch first:
-//! geometry builders (tanks with wall layers, sloped beaches, piston paddles, floating
-//! plates), prescribed motions (the paper's piston, eq. 15), scenes in Rust and TOML, probes
-//! (wave gauges, melted mass, plate motion), ParaView/CSV/PNG output and checkpoints, and the
-//! paper's wave-flume scene.
+//! What users touch first: geometry builders ([`geometry`]: tanks with wall layers, sloped
+//! beaches, piston paddles, floating plates at their draft), prescribed motions
+//! ([`motion`]: the paper's piston, eq. 15, a ramped sinusoid, a CSV time series).
 
 #![warn(missing_docs)]
+
+pub mod error;
+pub mod geometry;
+
+pub use error::{Error, Result};
