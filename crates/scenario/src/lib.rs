@@ -8,5 +8,6 @@
 
 pub mod error;
 pub mod geometry;
+pub mod motion;
 
 pub use error::{Error, Result};
