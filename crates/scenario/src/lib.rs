@@ -1,13 +1,21 @@
 //! # floe-scenario — scenes, geometry, motions, probes and output
 //!
-//! What users touch first: geometry builders ([`geometry`]: tanks with wall layers, sloped
-//! beaches, piston paddles, floating plates at their draft), prescribed motions
-//! ([`motion`]: the paper's piston, eq. 15, a ramped sinusoid, a CSV time series).
+//! What users touch first:
+//! - [`geometry`]: particles of boxes and polygons on one lattice, tanks with wall layers,
+//!   sloped beaches, piston paddles, floating plates at their hydrostatic draft;
+//! - [`motion`]: prescribed wall motions (the paper's piston, eq. 15; a ramped sinusoid; a
+//!   CSV time series) and [`DrivenWall`](motion::DrivenWall), a wall that follows one;
+//! - [`scene`]: the [`Scene`] struct, in Rust or TOML, validated before anything runs, and
+//!   the bundled scenes; [`build`](mod@build): a scene's [`Simulation`](floe_coupling::Simulation).
 
 #![warn(missing_docs)]
 
+pub mod build;
 pub mod error;
 pub mod geometry;
 pub mod motion;
+pub mod scene;
 
+pub use build::{Body, Built, Layout, SceneSimulation};
 pub use error::{Error, Result};
+pub use scene::Scene;

@@ -1,0 +1,152 @@
+//! Scenes: the bundled files load and build, the paper's file is the Rust scene, TOML round
+//! trips, every rule of `floe check` rejects with the key named, and the loader never panics.
+
+use floe_scenario::scene::BUNDLED;
+use floe_scenario::{Body, Error, Scene};
+use proptest::prelude::*;
+
+fn seed() -> &'static str {
+    BUNDLED[0].1
+}
+
+/// The message of loading `text`, which must fail.
+fn rejection(text: &str) -> String {
+    match Scene::from_toml(text, "test") {
+        Ok(_) => panic!("accepted:\n{text}"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn bundled_scenes_load_and_the_paper_file_is_the_rust_scene() {
+    for (name, text) in BUNDLED {
+        let s = Scene::from_toml(text, name).unwrap();
+        assert_eq!(s.name, name);
+        let back = Scene::from_toml(&s.to_toml().unwrap(), name).unwrap();
+        assert_eq!(back, s, "{name} does not round-trip");
+    }
+    let file = Scene::from_toml(seed(), "seed").unwrap();
+    assert_eq!(file, Scene::seed_wave_ice(0.04));
+    assert_eq!(Scene::load("seed_still_water").unwrap().piston, None);
+}
+
+#[test]
+fn unknown_keys_are_rejected_with_their_name() {
+    let msg = rejection(&seed().replace("[tank]\n", "[tank]\nlenght = 3.0\n"));
+    assert!(msg.contains("lenght") && msg.contains("tank"), "{msg}");
+    let msg = rejection(&format!("colour = \"blue\"\n{}", seed()));
+    assert!(msg.contains("colour"), "{msg}");
+}
+
+#[test]
+fn non_numeric_and_missing_values_name_the_key() {
+    let msg = rejection(&seed().replace("depth = 1.2 ", "depth = \"deep\" "));
+    assert!(msg.contains("water.depth"), "{msg}");
+    let msg = rejection(&seed().replace("thickness = 0.5", "thickness = [0.5]"));
+    assert!(
+        msg.contains("plate[0].thickness") || msg.contains("plate.0.thickness"),
+        "{msg}"
+    );
+    let msg = rejection(&seed().replace("t_end = 300.0 ", ""));
+    assert!(msg.contains("t_end"), "{msg}");
+}
+
+#[test]
+fn out_of_range_values_name_key_value_and_rule() {
+    let cases: [(&str, &str, &str); 9] = [
+        ("length = 16.0", "length = -16.0", "tank.length"),
+        ("length = 16.0", "length = 0.0", "tank.length"),
+        ("dx = 0.04 ", "dx = 0.0 ", "resolution.dx"),
+        // Δx larger than the plate's thickness / 4.
+        ("dx = 0.04 ", "dx = 0.2 ", "resolution.dx"),
+        // A plate outside the tank.
+        ("centre = 10.0", "centre = 17.0", "plate[0].centre"),
+        // A plate so thick that its draft reaches below the floor.
+        ("thickness = 0.5", "thickness = 1.5", "plate[0].thickness"),
+        ("density = 917.0", "density = 1100.0", "plate[0].density"),
+        ("angle_deg = 18.0", "angle_deg = 95.0", "beach.angle_deg"),
+        (
+            "relaxation = 0.5",
+            "relaxation = 1.5",
+            "coupling.relaxation",
+        ),
+    ];
+    for (from, to, key) in cases {
+        let text = seed().replacen(from, to, 1);
+        assert_ne!(text, seed(), "{from} not found");
+        let err = Scene::from_toml(&text, "t").unwrap_err();
+        match &err {
+            Error::Invalid {
+                key: k,
+                value,
+                rule,
+            } => {
+                assert_eq!(k, key, "{err}");
+                assert!(!value.is_empty() && !rule.is_empty());
+            }
+            other => panic!("{to}: expected Invalid, got {other}"),
+        }
+        assert!(err.to_string().contains(key));
+    }
+    // In Rust, the same rules.
+    let mut s = Scene::seed_wave_ice(0.04);
+    s.probes.gauges.push(20.0);
+    assert!(
+        s.validate()
+            .unwrap_err()
+            .to_string()
+            .contains("probes.gauges[7]")
+    );
+}
+
+/// The small scene builds into the expected particle counts: tank walls without a left
+/// wall, a paddle, water minus what the plate displaced, the plate.
+#[test]
+fn small_tank_builds_with_expected_counts() {
+    let scene = Scene::load("small_tank").unwrap();
+    let built = scene.build().unwrap();
+    let sim = &built.simulation;
+    let (dx, n) = (0.02, 3);
+    let walls: usize = sim.walls().iter().map(|w| w.particles.len()).sum();
+    assert_eq!(walls, n * (50 + 2 * n) + n * 25);
+    assert_eq!(built.layout.bodies[0], Body::Paddle);
+    assert_eq!(sim.structure(0).unwrap().len(), n * 20);
+    assert_eq!(sim.structure(1).unwrap().len(), 10 * 5);
+    assert_eq!(
+        sim.fluid().particles.len(),
+        50 * 10 - built.layout.removed_fluid
+    );
+    // The plate displaces ρ_s/ρ_w H L = 0.05 × 0.2 m² of water: 25 particles, within a row.
+    let removed = built.layout.removed_fluid as f64 * dx * dx;
+    assert!(
+        (removed - 0.5 * 0.1 * 0.2).abs() <= 0.2 * dx + 1e-12,
+        "{removed}"
+    );
+    // Hydrostatic initial pressure at the bottom row.
+    let f = sim.fluid();
+    let i = (0..f.particles.len())
+        .find(|&i| f.particles.position[i][1] < dx)
+        .unwrap();
+    let want = 1000.0 * 9.81 * (0.2 - f.particles.position[i][1]);
+    assert!((f.pressure[i] - want).abs() < 1e-9 * want);
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+    /// Arbitrary text never panics the loader.
+    #[test]
+    fn loader_never_panics_on_arbitrary_text(text in ".{0,400}") {
+        let _ = Scene::from_toml(&text, "fuzz");
+    }
+
+    /// Nor does a valid scene with a random stretch of it replaced by arbitrary text.
+    #[test]
+    fn loader_never_panics_on_mutated_scenes(at in 0usize..1500, len in 0usize..20, with in ".{0,12}") {
+        let s = seed();
+        let at = at.min(s.len());
+        let (a, b) = s.split_at(s.floor_char_boundary(at));
+        let cut = b.floor_char_boundary(len.min(b.len()));
+        let text = format!("{a}{with}{}", &b[cut..]);
+        let _ = Scene::from_toml(&text, "fuzz");
+    }
+}
