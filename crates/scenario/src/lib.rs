@@ -6,7 +6,10 @@
 //! - [`motion`]: prescribed wall motions (the paper's piston, eq. 15; a ramped sinusoid; a
 //!   CSV time series) and [`DrivenWall`](motion::DrivenWall), a wall that follows one;
 //! - [`scene`]: the [`Scene`] struct, in Rust or TOML, validated before anything runs, and
-//!   the bundled scenes; [`build`](mod@build): a scene's [`Simulation`](floe_coupling::Simulation).
+//!   the bundled scenes; [`build`](mod@build): a scene's [`Simulation`](floe_coupling::Simulation);
+//! - [`probes`] and [`output`]: wave gauges, pressure probes, body motion and energies as
+//!   CSV, ParaView particle files, PNG pictures, all written atomically;
+//! - [`run`](mod@run): a scene's run into its output folder, with its summary.
 
 #![warn(missing_docs)]
 
@@ -14,8 +17,12 @@ pub mod build;
 pub mod error;
 pub mod geometry;
 pub mod motion;
+pub mod output;
+pub mod probes;
+pub mod run;
 pub mod scene;
 
 pub use build::{Body, Built, Layout, SceneSimulation};
 pub use error::{Error, Result};
+pub use run::{RunSummary, run_scene};
 pub use scene::Scene;

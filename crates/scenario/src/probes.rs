@@ -1,0 +1,391 @@
+//! Probes and the run recorder: wave gauges (free-surface elevation at `x`), pressure probes
+//! (Shepard interpolation), paddle and plate motion, energies, written as CSV time series;
+//! particle snapshots as ParaView and PNG files ([`crate::output`]).
+
+use crate::build::{Body, Layout, SceneKernel, SceneSimulation};
+use crate::output::{ParticleFrame, Phase, csv_text, png_bytes, pvd_text, vtu_text, write_atomic};
+use crate::scene::Probes;
+use crate::{Error, Result};
+use floe_coupling::{Observer, Simulation, StepReport};
+use floe_isph::Fluid;
+use floe_kernel::{Kernel, Vector};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Free-surface elevation `η` at `x` (m above the still-water level `depth`): the highest
+/// fluid particle centre within `Δx` of `x`, plus `Δx/2` (the top of its cell), minus
+/// `depth`; zero for water at rest on the lattice, NaN where no water is within `Δx` of `x`.
+pub fn gauge_elevation(fluid: &Fluid<2>, x: f64, dx: f64, depth: f64) -> f64 {
+    let top = fluid
+        .particles
+        .position
+        .iter()
+        .filter(|p| (p[0] - x).abs() <= dx)
+        .map(|p| p[1])
+        .fold(f64::NEG_INFINITY, f64::max);
+    if top.is_finite() {
+        top + 0.5 * dx - depth
+    } else {
+        f64::NAN
+    }
+}
+
+/// Pressure at `point` by Shepard interpolation of the fluid's pressure,
+/// `P(x) = Σ_j V_j P_j W(x − x_j) / Σ_j V_j W(x − x_j)` (exact for a constant field, no
+/// deficit at the surface); NaN where no fluid particle is within the kernel's support.
+pub fn pressure_at<K: Kernel<2>>(fluid: &Fluid<2>, kernel: &K, point: &Vector<2>) -> f64 {
+    let (mut num, mut den) = (0.0, 0.0);
+    let support = kernel.support_radius();
+    let p = &fluid.particles;
+    for j in 0..p.len() {
+        let r = (point - p.position[j]).norm();
+        if r < support {
+            let vw = p.mass[j] / p.density[j] * kernel.w(r);
+            num += vw * fluid.pressure[j];
+            den += vw;
+        }
+    }
+    if den > 0.0 { num / den } else { f64::NAN }
+}
+
+/// Rigid motion of a particle body from its initial positions `x0` to `x`: the mass-free
+/// centroid displacement, the best-fit rotation angle
+/// `θ = atan2(Σ r⁰ × r, Σ r⁰ · r)` (2-D Procrustes, `r` relative to the centroids) and the
+/// largest distance of a particle from that rigid motion (the bending of an elastic plate;
+/// round-off for a rigid one). Returns `(displacement, θ, bend)`.
+pub fn rigid_fit(x0: &[Vector<2>], x: &[Vector<2>]) -> (Vector<2>, f64, f64) {
+    let n = x0.len().min(x.len()).max(1) as f64;
+    let c0 = x0.iter().fold(Vector::<2>::zeros(), |a, p| a + p) / n;
+    let c = x.iter().fold(Vector::<2>::zeros(), |a, p| a + p) / n;
+    let (mut cross, mut dot) = (0.0, 0.0);
+    for (p0, p) in x0.iter().zip(x) {
+        let (a, b) = (p0 - c0, p - c);
+        cross += a[0] * b[1] - a[1] * b[0];
+        dot += a.dot(&b);
+    }
+    let theta = cross.atan2(dot);
+    let (s, co) = theta.sin_cos();
+    let bend = x0
+        .iter()
+        .zip(x)
+        .map(|(p0, p)| {
+            let a = p0 - c0;
+            let fit = c + Vector::<2>::new(co * a[0] - s * a[1], s * a[0] + co * a[1]);
+            (p - fit).norm()
+        })
+        .fold(0.0, f64::max);
+    (c - c0, theta, bend)
+}
+
+/// All particles of the simulation as one frame: fluid (temperature of the water, liquid
+/// fraction 1), walls, then structures (paddle at the water's temperature, plates at their
+/// initial temperature, liquid fraction 0). Heat is not coupled yet (`floe-coupling`), so
+/// the temperatures are the initial ones.
+pub fn frame(sim: &SceneSimulation, layout: &Layout) -> ParticleFrame {
+    let mut f = ParticleFrame::default();
+    let fl = sim.fluid();
+    let n = fl.particles.len();
+    f.position.extend_from_slice(&fl.particles.position);
+    f.velocity.extend_from_slice(&fl.particles.velocity);
+    f.pressure.extend_from_slice(&fl.pressure);
+    f.density.extend_from_slice(&fl.particles.density);
+    f.temperature.resize(n, layout.water_temperature);
+    f.liquid_fraction.resize(n, 1.0);
+    f.phase.resize(n, Phase::Water);
+    f.set.resize(n, 0);
+    f.force.extend_from_slice(sim.fluid_interface_forces());
+    f.force.resize(n, Vector::zeros());
+    f.free_surface.extend_from_slice(&fl.free_surface);
+    f.free_surface.resize(n, false);
+    let mut set = 1;
+    for w in sim.walls() {
+        let m = w.particles.len();
+        f.position.extend_from_slice(&w.particles.position);
+        f.velocity.extend_from_slice(&w.particles.velocity);
+        f.pressure.extend_from_slice(&w.pressure);
+        f.density.extend_from_slice(&w.particles.density);
+        extend_constant(&mut f, m, layout.water_temperature, 0.0, Phase::Wall, set);
+        f.force.resize(f.position.len(), Vector::zeros());
+        set += 1;
+    }
+    for (i, body) in layout.bodies.iter().enumerate() {
+        let Some(s) = sim.structure(i) else { continue };
+        let m = s.len();
+        f.position.extend_from_slice(s.positions());
+        f.velocity.extend_from_slice(s.velocities());
+        f.pressure
+            .extend_from_slice(sim.structure_pressure(i).unwrap_or(&[]));
+        f.pressure.resize(f.position.len(), 0.0);
+        f.density
+            .extend(s.masses().iter().zip(s.volumes()).map(|(m, v)| m / v));
+        let phase = if matches!(body, Body::Paddle) {
+            Phase::Paddle
+        } else {
+            Phase::Ice
+        };
+        extend_constant(&mut f, m, layout.body_temperature[i], 0.0, phase, set);
+        f.force
+            .extend_from_slice(sim.structure_forces(i).unwrap_or(&[]));
+        f.force.resize(f.position.len(), Vector::zeros());
+        set += 1;
+    }
+    f
+}
+
+/// Appends `m` particles' constant temperature, liquid fraction, phase and set.
+fn extend_constant(
+    f: &mut ParticleFrame,
+    m: usize,
+    temperature: f64,
+    phi: f64,
+    phase: Phase,
+    set: i32,
+) {
+    let n = f.temperature.len() + m;
+    f.temperature.resize(n, temperature);
+    f.liquid_fraction.resize(n, phi);
+    f.phase.resize(n, phase);
+    f.set.resize(n, set);
+    f.free_surface.resize(n, false);
+}
+
+/// What a run cost, by module (s).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Costs {
+    /// Fluid steps (`floe_isph::StepReport::step_seconds`), PPE included.
+    pub fluid: f64,
+    /// Of which PPE assembly.
+    pub assemble: f64,
+    /// Of which PPE solve.
+    pub solve: f64,
+    /// Probes and output files (the recorder's own time).
+    pub output: f64,
+    /// Steps taken.
+    pub steps: u64,
+}
+
+/// The observer of a scene's run: samples the probes every `probe_interval`, writes a
+/// snapshot (`snapshots/particles_NNNNN.vtu`, `png/frame_NNNNN.png`, the `particles.pvd`
+/// series) every `snapshot_interval`, and rewrites `probes.csv` with each snapshot and at
+/// [`finish`](Self::finish). Every file is written atomically.
+pub struct Recorder {
+    out: PathBuf,
+    layout: Layout,
+    probes: Probes,
+    probe_interval: f64,
+    snapshot_interval: f64,
+    next_probe: f64,
+    next_snapshot: f64,
+    rows: Vec<String>,
+    header: String,
+    pvd: Vec<(f64, String)>,
+    energy0: Option<f64>,
+    box_lo: Vector<2>,
+    box_hi: Vector<2>,
+    /// Costs so far.
+    pub costs: Costs,
+}
+
+impl Recorder {
+    /// A recorder writing into `out` (created, with `snapshots/` and `png/`).
+    ///
+    /// # Errors
+    /// [`Error::Io`] if the folders cannot be created.
+    pub fn new(
+        out: &Path,
+        layout: Layout,
+        probes: Probes,
+        probe_interval: f64,
+        snapshot_interval: f64,
+        tank: (f64, f64),
+    ) -> Result<Self> {
+        for d in [out.to_path_buf(), out.join("snapshots"), out.join("png")] {
+            std::fs::create_dir_all(&d).map_err(|e| Error::io(&d, e))?;
+        }
+        let mut header = String::from("t,step,dt");
+        for x in &probes.gauges {
+            header.push_str(&format!(",eta_x{x}"));
+        }
+        for p in &probes.pressure {
+            header.push_str(&format!(",p_x{}_y{}", p[0], p[1]));
+        }
+        for b in &layout.bodies {
+            match b {
+                Body::Paddle => header.push_str(",paddle_x,paddle_force_x"),
+                Body::Plate { index: i, .. } => header.push_str(&format!(
+                    ",plate{i}_dx,plate{i}_dy,plate{i}_angle,plate{i}_bend,plate{i}_force_x,plate{i}_force_y"
+                )),
+            }
+        }
+        header.push_str(",fluid_kinetic,fluid_potential,structure_kinetic,max_speed");
+        let margin = (layout.dx * 4.0).max(0.05);
+        Ok(Self {
+            out: out.to_path_buf(),
+            box_lo: Vector::<2>::new(-margin, -margin),
+            box_hi: Vector::<2>::new(tank.0 + margin, (2.0 * layout.depth).min(tank.1) + margin),
+            layout,
+            probes,
+            probe_interval,
+            snapshot_interval,
+            next_probe: 0.0,
+            next_snapshot: 0.0,
+            rows: Vec::new(),
+            header,
+            pvd: Vec::new(),
+            energy0: None,
+            costs: Costs::default(),
+        })
+    }
+
+    /// One row of probe values at the simulation's current state.
+    fn sample(&mut self, sim: &SceneSimulation, step: u64, dt: f64) {
+        let l = &self.layout;
+        let fluid = sim.fluid();
+        let mut row = format!("{:.9e},{step},{dt:.6e}", sim.time());
+        for &x in &self.probes.gauges {
+            row.push_str(&format!(
+                ",{:.6e}",
+                gauge_elevation(fluid, x, l.dx, l.depth)
+            ));
+        }
+        for p in &self.probes.pressure {
+            let v = pressure_at(fluid, sim.isph().kernel(), &Vector::<2>::new(p[0], p[1]));
+            row.push_str(&format!(",{v:.6e}"));
+        }
+        let mut ke_s = 0.0;
+        for (i, b) in l.bodies.iter().enumerate() {
+            let Some(s) = sim.structure(i) else { continue };
+            let force = sim
+                .structure_forces(i)
+                .unwrap_or(&[])
+                .iter()
+                .fold(Vector::<2>::zeros(), |a, f| a + f);
+            match b {
+                Body::Paddle => {
+                    let x = s
+                        .positions()
+                        .iter()
+                        .map(|p| p[0])
+                        .fold(f64::NEG_INFINITY, f64::max)
+                        + 0.5 * l.dx;
+                    row.push_str(&format!(",{x:.6e},{:.6e}", force[0]));
+                }
+                Body::Plate { initial, .. } => {
+                    ke_s += s.kinetic_energy();
+                    let (d, theta, bend) = rigid_fit(initial, s.positions());
+                    row.push_str(&format!(
+                        ",{:.6e},{:.6e},{theta:.6e},{bend:.6e},{:.6e},{:.6e}",
+                        d[0], d[1], force[0], force[1]
+                    ));
+                }
+            }
+        }
+        let p = &fluid.particles;
+        let ke: f64 = (0..p.len())
+            .map(|i| 0.5 * p.mass[i] * p.velocity[i].norm_squared())
+            .sum();
+        let pe: f64 = (0..p.len())
+            .map(|i| p.mass[i] * l.gravity * p.position[i][1])
+            .sum();
+        let pe0 = *self.energy0.get_or_insert(pe);
+        let vmax = p.velocity.iter().map(|v| v.norm()).fold(0.0, f64::max);
+        row.push_str(&format!(",{ke:.6e},{:.6e},{ke_s:.6e},{vmax:.6e}", pe - pe0));
+        self.rows.push(row);
+    }
+
+    /// Writes snapshot number `k` of the current state (VTU, PNG) and the series.
+    fn snapshot(&mut self, sim: &SceneSimulation) -> Result<()> {
+        let k = self.pvd.len();
+        let f = frame(sim, &self.layout);
+        let name = format!("snapshots/particles_{k:05}.vtu");
+        write_atomic(&self.out.join(&name), vtu_text(&f).as_bytes())?;
+        self.pvd.push((sim.time(), name));
+        write_atomic(
+            &self.out.join("particles.pvd"),
+            pvd_text(&self.pvd).as_bytes(),
+        )?;
+        let png = png_bytes(&f, self.layout.dx, self.box_lo, self.box_hi, 1600)?;
+        write_atomic(&self.out.join(format!("png/frame_{k:05}.png")), &png)?;
+        self.write_csv()
+    }
+
+    /// Rewrites `probes.csv`.
+    fn write_csv(&self) -> Result<()> {
+        write_atomic(
+            &self.out.join("probes.csv"),
+            csv_text(&self.header, &self.rows).as_bytes(),
+        )
+    }
+
+    /// Records the initial state (a probe row and snapshot 0).
+    ///
+    /// # Errors
+    /// [`Error::Io`] for a file that cannot be written.
+    pub fn start(&mut self, sim: &SceneSimulation) -> Result<()> {
+        let t0 = Instant::now();
+        self.sample(sim, sim.steps(), 0.0);
+        self.next_probe = sim.time() + self.probe_interval;
+        self.next_snapshot = sim.time() + self.snapshot_interval;
+        self.snapshot(sim)?;
+        self.costs.output += t0.elapsed().as_secs_f64();
+        Ok(())
+    }
+
+    /// Writes the last probe row and snapshot (if not yet written at this time) and
+    /// `probes.csv`; called at the end of a run and after a failure, so that nothing
+    /// recorded is lost.
+    ///
+    /// # Errors
+    /// [`Error::Io`] for a file that cannot be written.
+    pub fn finish(&mut self, sim: &SceneSimulation) -> Result<()> {
+        let t = sim.time();
+        if !self
+            .rows
+            .last()
+            .is_some_and(|r| r.starts_with(&format!("{t:.9e},")))
+        {
+            self.sample(sim, sim.steps(), 0.0);
+        }
+        if self.pvd.last().is_none_or(|(s, _)| *s < t) {
+            self.snapshot(sim)?;
+        }
+        self.write_csv()
+    }
+
+    /// The header of `probes.csv`.
+    pub fn header(&self) -> &str {
+        &self.header
+    }
+}
+
+impl Observer<SceneKernel, 2> for Recorder {
+    fn observe(
+        &mut self,
+        sim: &Simulation<SceneKernel, 2>,
+        report: &StepReport<2>,
+    ) -> std::result::Result<(), String> {
+        let t0 = Instant::now();
+        self.costs.fluid += report.fluid.step_seconds;
+        self.costs.assemble += report.fluid.assemble_seconds;
+        self.costs.solve += report.fluid.solve_seconds;
+        self.costs.steps += 1;
+        let eps = 1e-9 * report.dt;
+        if report.time >= self.next_probe - eps {
+            self.sample(sim, report.step, report.dt);
+            while self.next_probe <= report.time + eps {
+                self.next_probe += self.probe_interval.max(f64::MIN_POSITIVE);
+                if self.probe_interval == 0.0 {
+                    break;
+                }
+            }
+        }
+        if self.snapshot_interval > 0.0 && report.time >= self.next_snapshot - eps {
+            self.snapshot(sim).map_err(|e| e.to_string())?;
+            while self.next_snapshot <= report.time + eps {
+                self.next_snapshot += self.snapshot_interval;
+            }
+        }
+        self.costs.output += t0.elapsed().as_secs_f64();
+        Ok(())
+    }
+}

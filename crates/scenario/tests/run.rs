@@ -1,0 +1,122 @@
+//! A tiny scene run end to end: every file it promises is written, parses, and agrees with
+//! the run (row and column counts, particle counts, picture size); no temporary file is left.
+
+use floe_scenario::{Scene, run_scene};
+use std::path::Path;
+
+/// The numbers of a `DataArray` named `name` in a VTU text.
+fn data_array(vtu: &str, name: &str) -> Vec<f64> {
+    let tag = format!("Name=\"{name}\"");
+    let at = vtu.find(&tag).unwrap_or_else(|| panic!("no {name}"));
+    let body = &vtu[at..];
+    let start = body.find('>').unwrap() + 1;
+    let end = body.find("</DataArray>").unwrap();
+    body[start..end]
+        .split_whitespace()
+        .map(|v| v.parse().unwrap())
+        .collect()
+}
+
+#[test]
+fn small_scene_writes_parseable_output() {
+    let mut scene = Scene::load("small_tank").unwrap();
+    scene.time.t_end = 0.1;
+    scene.time.snapshot_interval = 0.05;
+    let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join("run_small_tank");
+    let _ = std::fs::remove_dir_all(&out);
+    let summary = run_scene(&scene, &out, &mut []).unwrap();
+    assert_eq!(summary.failure, None);
+    assert!((summary.time - 0.1).abs() < 1e-12);
+    let n_total = summary.particles.0 + summary.particles.1 + summary.particles.2;
+
+    // probes.csv: one row per step plus t = 0 (probe_interval 0), every value a number.
+    let csv = std::fs::read_to_string(out.join("probes.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert!(
+        header.contains(&"eta_x0.3")
+            && header.contains(&"plate0_dy")
+            && header.contains(&"paddle_x")
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len() as u64, summary.steps + 1);
+    assert!(
+        rows.iter()
+            .all(|r| r.len() == header.len() && r.iter().all(|v| v.is_finite()))
+    );
+    assert!(rows.windows(2).all(|w| w[1][0] > w[0][0]));
+    // At t = 0 the water is at rest on the lattice: η = 0 at the gauges, and the
+    // paddle's face at x = 0.
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    assert!(rows[0][col("eta_x0.3")].abs() < 1e-12);
+    assert!(rows[0][col("paddle_x")].abs() < 1e-12);
+    // The pressure probe at 0.05 m over the floor reads ρ g (d − y) to within the
+    // interpolation's Δx-scale error (Shepard average of a linear field, < ρ g Δx).
+    let p = rows[0][col("p_x0.3_y0.05")];
+    assert!(
+        (p - 1000.0 * 9.81 * 0.15).abs() < 1000.0 * 9.81 * 0.02,
+        "{p}"
+    );
+
+    // summary.csv
+    let summary_csv = std::fs::read_to_string(out.join("summary.csv")).unwrap();
+    assert!(summary_csv.contains(&format!("steps,{}", summary.steps)));
+
+    // particles.pvd lists the snapshots at t = 0, 0.05, 0.1; each VTU holds every particle.
+    let pvd = std::fs::read_to_string(out.join("particles.pvd")).unwrap();
+    let files: Vec<&str> = pvd
+        .split("file=\"")
+        .skip(1)
+        .map(|s| &s[..s.find('"').unwrap()])
+        .collect();
+    assert_eq!(files.len(), 3, "{pvd}");
+    for f in &files {
+        let vtu = std::fs::read_to_string(out.join(f)).unwrap();
+        assert!(vtu.contains(&format!("NumberOfPoints=\"{n_total}\"")));
+        assert_eq!(data_array(&vtu, "position").len(), 3 * n_total);
+        assert_eq!(data_array(&vtu, "temperature").len(), n_total);
+        let phase = data_array(&vtu, "phase");
+        assert_eq!(
+            phase.iter().filter(|&&p| p == 3.0).count(),
+            summary.particles.2 - 3 * 20
+        );
+    }
+
+    // PNG pictures decode, 1600 pixels wide.
+    let pngs: Vec<_> = std::fs::read_dir(out.join("png"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    assert_eq!(pngs.len(), 3);
+    for p in pngs {
+        let dec = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(p).unwrap()));
+        let reader = dec.read_info().unwrap();
+        assert_eq!(reader.info().width, 1600);
+    }
+    // Atomic writes leave no temporary file behind.
+    let tmp = walk(&out)
+        .into_iter()
+        .filter(|p| p.to_string_lossy().ends_with(".tmp"))
+        .count();
+    assert_eq!(tmp, 0);
+    // The effective scene was saved and loads back to the same scene.
+    assert_eq!(
+        Scene::load(out.join("scene.toml").to_str().unwrap()).unwrap(),
+        scene
+    );
+}
+
+fn walk(dir: &Path) -> Vec<std::path::PathBuf> {
+    let mut all = Vec::new();
+    for e in std::fs::read_dir(dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.is_dir() {
+            all.extend(walk(&p));
+        } else {
+            all.push(p);
+        }
+    }
+    all
+}
