@@ -13,6 +13,7 @@
 
 #![warn(missing_docs)]
 
+pub mod analysis;
 pub mod build;
 pub mod error;
 pub mod geometry;
