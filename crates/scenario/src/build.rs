@@ -5,7 +5,7 @@
 use crate::geometry::{
     Beach, FloatingPlate, Paddle, Tank, check_gap, fill_box, hydrostatic_pressure, remove_inside,
 };
-use crate::motion::{DrivenWall, PaperPiston, RampedSinusoid, TimeSeries};
+use crate::motion::{PaperPiston, RampedSinusoid, TimeSeries};
 use crate::scene::{PistonMotion, PlateConstraint, PlateModel, Scene};
 use crate::{Error, Result};
 use floe_coupling::{Simulation, SimulationBuilder};
@@ -13,6 +13,7 @@ use floe_elastic::{
     Constraint, ElasticBody, ElasticParams, Material, Motion, RigidBody, SaintVenantKirchhoff,
     Structure,
 };
+use floe_heat::{Heat, HeatParams, MeltingSolid, SinglePhase, ThermalMaterial};
 use floe_isph::{ArtificialViscosity, ConjugateGradient, Fluid, FluidParams, Isph};
 use floe_kernel::{CubicSpline, ParticleSet, Periodicity, Vector};
 use std::path::Path;
@@ -23,20 +24,13 @@ pub type SceneKernel = CubicSpline<2>;
 /// The simulation a scene builds.
 pub type SceneSimulation = Simulation<SceneKernel, 2>;
 
-/// What each structure of a built scene is.
+/// A plate of a built scene (structure `i` of the simulation is the scene's `plate[i]`).
 #[derive(Debug, Clone, PartialEq)]
-pub enum Body {
-    /// The piston paddle ([`DrivenWall`]).
-    Paddle,
-    /// Plate `index` of the scene (`[[plate]]` order).
-    Plate {
-        /// Index in the scene's plate list.
-        index: usize,
-        /// Its model.
-        model: PlateModel,
-        /// Particle positions at `t = 0` (m).
-        initial: Vec<Vector<2>>,
-    },
+pub struct Body {
+    /// Its model.
+    pub model: PlateModel,
+    /// Particle positions at `t = 0` (m).
+    pub initial: Vec<Vector<2>>,
 }
 
 /// Where everything of a built scene is, for probes and output.
@@ -52,13 +46,15 @@ pub struct Layout {
     pub rho0: f64,
     /// `|g|` (m/s²).
     pub gravity: f64,
-    /// Names of the fixed wall sets, in the simulation's order.
+    /// Names of the wall sets, in the simulation's order (`tank`, `beach`, `paddle`).
     pub walls: Vec<&'static str>,
-    /// The structures, in the simulation's order.
+    /// The wall set of the piston paddle, if any.
+    pub paddle: Option<usize>,
+    /// The plates, in the simulation's structure order.
     pub bodies: Vec<Body>,
     /// Initial temperature of the water (°C).
     pub water_temperature: f64,
-    /// Initial temperature of each structure (°C; the paddle: the water's).
+    /// Initial temperature of each plate (°C).
     pub body_temperature: Vec<f64>,
     /// Water particles removed where plates are.
     pub removed_fluid: usize,
@@ -76,8 +72,8 @@ impl Scene {
     /// Builds the scene's particles and its [`Simulation`] at `t = 0`:
     ///
     /// 1. tank walls ([`Tank`], no left wall when a piston closes the tank), the beach band
-    ///    ([`Beach`]), the paddle ([`Paddle`], face at `x = 0` at `t = 0`, driven by its
-    ///    motion as a [`DrivenWall`]);
+    ///    ([`Beach`]), the paddle ([`Paddle`], face at `x = 0` at `t = 0`), a moving wall
+    ///    set driven by its motion (`SimulationBuilder::moving_wall`);
     /// 2. water on the same lattice in `[0, length] × [0, depth]` above the beach; the water
     ///    whose particle centres fall inside a plate is removed;
     /// 3. plates at their hydrostatic draft ([`FloatingPlate`]) on their own lattice, elastic
@@ -86,7 +82,10 @@ impl Scene {
     ///    water and walls at least `Δx` apart (one lattice);
     /// 5. hydrostatic pressure `ρ₀ g (d − y)` in the water; the fluid with artificial
     ///    viscosity `α` and velocity scale `√(g d)` if asked, its domain the tank grown by two
-    ///    layers (up to twice its height), `Δt ≤ max_dt`.
+    ///    layers (up to twice its height), `Δt ≤ max_dt`;
+    /// 6. with `[heat]`: conduction over water and plates (`floe_heat::Heat`, default
+    ///    parameters, the fluid's kernel; walls adiabatic), water `SinglePhase::water` at
+    ///    its temperature, plates `MeltingSolid::ice` at theirs; melted ice joins the water.
     ///
     /// # Errors
     /// [`Scene::validate`]'s errors; [`Error::Overlap`]; errors of the fluid, the solids,
@@ -197,8 +196,7 @@ impl Scene {
                 walls.push(name);
             }
         }
-        let mut bodies = Vec::new();
-        let mut body_temperature = Vec::new();
+        let mut paddle_set = None;
         if let Some(p) = &self.piston {
             let motion: Box<dyn Motion<2>> = match p.motion {
                 PistonMotion::Paper => Box::new(PaperPiston {
@@ -217,12 +215,26 @@ impl Scene {
                 height: p.height.unwrap_or(tank.height),
                 layers,
             };
-            let wall = DrivenWall::new(paddle.particles(dx)?, dx * dx, rho0, motion)?;
-            builder = builder.structure(Box::new(wall));
-            bodies.push(Body::Paddle);
-            body_temperature.push(water.temperature);
+            let points = ParticleSet::from_lattice(paddle.particles(dx)?, dx, rho0)?;
+            builder = builder.moving_wall(points, motion);
+            paddle_set = Some(walls.len());
+            walls.push("paddle");
         }
-        for (index, (spec, pts)) in self.plate.iter().zip(plates).enumerate() {
+        let mut bodies = Vec::new();
+        let mut body_temperature = Vec::new();
+        let ice = MeltingSolid::ice();
+        if self.heat.is_some() {
+            let water_law = SinglePhase::water();
+            let e = water_law.enthalpy(water.temperature, 1.0);
+            let n = builder.modules().fluid_particles;
+            let solver = Heat::new(
+                CubicSpline::<2>::new(h)?,
+                HeatParams::default(),
+                Periodicity::none(),
+            )?;
+            builder = builder.heat(solver, Box::new(water_law), vec![e; n]);
+        }
+        for (spec, pts) in self.plate.iter().zip(plates) {
             let initial = pts.clone();
             let body: Box<dyn Structure<2>> = match spec.model {
                 PlateModel::Elastic => {
@@ -251,9 +263,13 @@ impl Scene {
                     )?)
                 }
             };
-            builder = builder.structure(body);
-            bodies.push(Body::Plate {
-                index,
+            builder = if self.heat.is_some() {
+                let e = ice.enthalpy(spec.temperature, 0.0);
+                builder.thermal_structure(body, Box::new(ice.clone()), vec![e; initial.len()])
+            } else {
+                builder.structure(body)
+            };
+            bodies.push(Body {
                 model: spec.model,
                 initial,
             });
@@ -276,6 +292,7 @@ impl Scene {
                 rho0,
                 gravity: g,
                 walls,
+                paddle: paddle_set,
                 bodies,
                 water_temperature: water.temperature,
                 body_temperature,

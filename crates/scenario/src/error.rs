@@ -71,6 +71,9 @@ pub enum Error {
     /// The fluid refused its parameters or particles.
     #[error(transparent)]
     Fluid(#[from] floe_isph::Error),
+    /// The heat module refused its parameters or particles.
+    #[error(transparent)]
+    Heat(#[from] floe_heat::Error),
     /// A solid refused its material, parameters or particles.
     #[error(transparent)]
     Solid(#[from] floe_elastic::Error),

@@ -4,7 +4,7 @@
 //! - [`geometry`]: particles of boxes and polygons on one lattice, tanks with wall layers,
 //!   sloped beaches, piston paddles, floating plates at their hydrostatic draft;
 //! - [`motion`]: prescribed wall motions (the paper's piston, eq. 15; a ramped sinusoid; a
-//!   CSV time series) and [`DrivenWall`](motion::DrivenWall), a wall that follows one;
+//!   CSV time series), for the piston's moving wall;
 //! - [`scene`]: the [`Scene`] struct, in Rust or TOML, validated before anything runs, and
 //!   the bundled scenes; [`build`](mod@build): a scene's [`Simulation`](floe_coupling::Simulation);
 //! - [`probes`] and [`output`]: wave gauges, pressure probes, body motion and energies as

@@ -1,14 +1,13 @@
 //! Prescribed motions of walls ([`floe_elastic::Motion`]): the paper's piston (eq. 15), a
-//! sinusoid ramped in over a number of periods, a time series read from CSV; and
-//! [`DrivenWall`], a set of wall particles that follows a motion, handed to the coupling as a
-//! [`Structure`] (the fluid sees it as a moving boundary, its interface force is recorded).
+//! sinusoid ramped in over a number of periods, a time series read from CSV. A scene hands
+//! its piston's motion to `floe_coupling::SimulationBuilder::moving_wall`.
 //!
 //! Convention: every motion here is a horizontal translation (axis 0) and takes the
 //! particle's position at `t = 0` as its reference, `position(X, 0) = X`. A paddle is
 //! therefore built where it stands at `t = 0`.
 
 use crate::{Error, Result};
-use floe_elastic::{Motion, Structure};
+use floe_elastic::Motion;
 use floe_kernel::Vector;
 use std::f64::consts::PI;
 use std::path::Path;
@@ -304,158 +303,4 @@ impl<const D: usize> Motion<D> for TimeSeries {
     fn velocity(&self, _reference: &Vector<D>, t: f64) -> Vector<D> {
         e0::<D>() * self.rate(t)
     }
-}
-
-/// Wall particles driven by a [`Motion`]: a [`Structure`] that ignores the forces on it
-/// (they stay readable as the wave-maker's force) and sits, after `advance`, exactly where
-/// the motion puts it. Its fluid-side mass is `ρ V` with the given density and volumes.
-pub struct DrivenWall<const D: usize> {
-    reference: Vec<Vector<D>>,
-    position: Vec<Vector<D>>,
-    velocity: Vec<Vector<D>>,
-    volume: Vec<f64>,
-    mass: Vec<f64>,
-    force: Vec<Vector<D>>,
-    motion: Box<dyn Motion<D>>,
-    time: f64,
-}
-
-impl<const D: usize> DrivenWall<D> {
-    /// Particles at `reference` (their `t = 0` positions) of volume `volume` and density
-    /// `density`, moved by `motion`.
-    ///
-    /// # Errors
-    /// [`Error::Invalid`] (key `paddle`) for no particles or a non-positive volume or
-    /// density.
-    pub fn new(
-        reference: Vec<Vector<D>>,
-        volume: f64,
-        density: f64,
-        motion: Box<dyn Motion<D>>,
-    ) -> Result<Self> {
-        if reference.is_empty() {
-            return Err(Error::invalid(
-                "paddle",
-                0,
-                "a driven wall needs at least one particle",
-            ));
-        }
-        if !(volume > 0.0 && density > 0.0 && volume.is_finite() && density.is_finite()) {
-            return Err(Error::invalid(
-                "paddle",
-                format!("V = {volume}, ρ = {density}"),
-                "volume and density must be > 0",
-            ));
-        }
-        let n = reference.len();
-        let mut wall = Self {
-            position: reference.clone(),
-            velocity: vec![Vector::zeros(); n],
-            volume: vec![volume; n],
-            mass: vec![density * volume; n],
-            force: vec![Vector::zeros(); n],
-            reference,
-            motion,
-            time: 0.0,
-        };
-        wall.place(0.0);
-        Ok(wall)
-    }
-
-    /// Puts every particle where the motion says at `t` and sets the time to `t` (used on
-    /// construction and when a run resumes).
-    pub fn place(&mut self, t: f64) {
-        self.time = t;
-        for ((x, v), r) in self
-            .position
-            .iter_mut()
-            .zip(&mut self.velocity)
-            .zip(&self.reference)
-        {
-            *x = self.motion.position(r, t);
-            *v = self.motion.velocity(r, t);
-        }
-    }
-
-    /// The forces the fluid exerted on each particle in the last step (N).
-    pub fn forces(&self) -> &[Vector<D>] {
-        &self.force
-    }
-}
-
-impl<const D: usize> Structure<D> for DrivenWall<D> {
-    fn len(&self) -> usize {
-        self.position.len()
-    }
-
-    fn positions(&self) -> &[Vector<D>] {
-        &self.position
-    }
-
-    fn velocities(&self) -> &[Vector<D>] {
-        &self.velocity
-    }
-
-    fn volumes(&self) -> &[f64] {
-        &self.volume
-    }
-
-    fn masses(&self) -> &[f64] {
-        &self.mass
-    }
-
-    fn external_forces_mut(&mut self) -> &mut [Vector<D>] {
-        &mut self.force
-    }
-
-    fn advance(&mut self, dt: f64) -> floe_elastic::Result<usize> {
-        if !(dt.is_finite() && dt > 0.0) {
-            return Err(floe_elastic::Error::InvalidParameter {
-                name: "dt",
-                value: dt,
-                rule: "must be finite and > 0",
-            });
-        }
-        self.place(self.time + dt);
-        Ok(1)
-    }
-
-    fn stable_dt(&self) -> f64 {
-        f64::INFINITY
-    }
-
-    fn time(&self) -> f64 {
-        self.time
-    }
-
-    fn remove_particles(&mut self, indices: &[usize]) -> floe_elastic::Result<()> {
-        let n = self.len();
-        if let Some(&index) = indices.iter().find(|&&i| i >= n) {
-            return Err(floe_elastic::Error::IndexOutOfRange {
-                what: "driven wall particle",
-                index,
-                len: n,
-            });
-        }
-        let mut keep = vec![true; n];
-        indices.iter().for_each(|&i| keep[i] = false);
-        if !keep.iter().any(|&k| k) {
-            return Err(floe_elastic::Error::EmptyBody {
-                what: "driven wall after removal",
-            });
-        }
-        retain_mask(&mut self.reference, &keep);
-        retain_mask(&mut self.position, &keep);
-        retain_mask(&mut self.velocity, &keep);
-        retain_mask(&mut self.force, &keep);
-        retain_mask(&mut self.volume, &keep);
-        retain_mask(&mut self.mass, &keep);
-        Ok(())
-    }
-}
-
-/// Keeps the elements `k` of `v` with `keep[k]`.
-fn retain_mask<T>(v: &mut Vec<T>, keep: &[bool]) {
-    let mut k = keep.iter();
-    v.retain(|_| *k.next().unwrap_or(&false));
 }

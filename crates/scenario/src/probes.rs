@@ -2,11 +2,12 @@
 //! (Shepard interpolation), paddle and plate motion, energies, written as CSV time series;
 //! particle snapshots as ParaView and PNG files ([`crate::output`]).
 
-use crate::build::{Body, Layout, SceneKernel, SceneSimulation};
+use crate::build::{Layout, SceneKernel, SceneSimulation};
 use crate::output::{ParticleFrame, Phase, csv_text, png_bytes, pvd_text, vtu_text, write_atomic};
 use crate::scene::Probes;
 use crate::{Error, Result};
 use floe_coupling::{Observer, Simulation, StepReport};
+use floe_heat::ThermalMaterial;
 use floe_isph::Fluid;
 use floe_kernel::{Kernel, Vector};
 use std::path::{Path, PathBuf};
@@ -54,9 +55,8 @@ pub fn pressure_at<K: Kernel<2>>(fluid: &Fluid<2>, kernel: &K, point: &Vector<2>
 /// largest distance of a particle from that rigid motion (the bending of an elastic plate;
 /// round-off for a rigid one). Returns `(displacement, θ, bend)`.
 pub fn rigid_fit(x0: &[Vector<2>], x: &[Vector<2>]) -> (Vector<2>, f64, f64) {
-    let n = x0.len().min(x.len()).max(1) as f64;
-    let c0 = x0.iter().fold(Vector::<2>::zeros(), |a, p| a + p) / n;
-    let c = x.iter().fold(Vector::<2>::zeros(), |a, p| a + p) / n;
+    let n = x0.len().min(x.len());
+    let (c0, c) = (centroid(&x0[..n]), centroid(&x[..n]));
     let (mut cross, mut dot) = (0.0, 0.0);
     for (p0, p) in x0.iter().zip(x) {
         let (a, b) = (p0 - c0, p - c);
@@ -77,10 +77,44 @@ pub fn rigid_fit(x0: &[Vector<2>], x: &[Vector<2>]) -> (Vector<2>, f64, f64) {
     (c - c0, theta, bend)
 }
 
-/// All particles of the simulation as one frame: fluid (temperature of the water, liquid
-/// fraction 1), walls, then structures (paddle at the water's temperature, plates at their
-/// initial temperature, liquid fraction 0). Heat is not coupled yet (`floe-coupling`), so
-/// the temperatures are the initial ones.
+/// Temperature and liquid fraction from a thermal law and enthalpies, or the constant
+/// `(temperature, phi)` where heat is off; appended to the frame with `phase` and `set`.
+fn extend_thermal(
+    f: &mut ParticleFrame,
+    m: usize,
+    law: Option<(&dyn ThermalMaterial, &[f64])>,
+    constant: (f64, f64),
+    phase: Phase,
+    set: i32,
+) {
+    match law {
+        Some((mat, e)) if e.len() == m => {
+            f.temperature.extend(e.iter().map(|&e| mat.temperature(e)));
+            f.liquid_fraction
+                .extend(e.iter().map(|&e| mat.liquid_fraction(e)));
+        }
+        _ => {
+            f.temperature.extend(std::iter::repeat_n(constant.0, m));
+            f.liquid_fraction.extend(std::iter::repeat_n(constant.1, m));
+        }
+    }
+    f.phase.extend(std::iter::repeat_n(phase, m));
+    f.set.extend(std::iter::repeat_n(set, m));
+    let n = f.position.len();
+    f.free_surface.resize(n, false);
+    f.force.resize(n, Vector::zeros());
+    f.pressure.resize(n, 0.0);
+}
+
+/// The mean of `points` (zero for none).
+fn centroid(points: &[Vector<2>]) -> Vector<2> {
+    points.iter().fold(Vector::<2>::zeros(), |a, p| a + p) / points.len().max(1) as f64
+}
+
+/// All particles of the simulation as one frame: fluid, walls (the paddle's marked), then
+/// plates. With heat on, temperatures and liquid fractions come from each set's thermal law
+/// and enthalpy; walls are adiabatic and drawn at the water's initial temperature. Without
+/// heat, every set keeps its initial temperature.
 pub fn frame(sim: &SceneSimulation, layout: &Layout) -> ParticleFrame {
     let mut f = ParticleFrame::default();
     let fl = sim.fluid();
@@ -89,64 +123,53 @@ pub fn frame(sim: &SceneSimulation, layout: &Layout) -> ParticleFrame {
     f.velocity.extend_from_slice(&fl.particles.velocity);
     f.pressure.extend_from_slice(&fl.pressure);
     f.density.extend_from_slice(&fl.particles.density);
-    f.temperature.resize(n, layout.water_temperature);
-    f.liquid_fraction.resize(n, 1.0);
-    f.phase.resize(n, Phase::Water);
-    f.set.resize(n, 0);
     f.force.extend_from_slice(sim.fluid_interface_forces());
-    f.force.resize(n, Vector::zeros());
     f.free_surface.extend_from_slice(&fl.free_surface);
-    f.free_surface.resize(n, false);
+    let water = sim.fluid_material().zip(sim.fluid_enthalpy());
+    extend_thermal(
+        &mut f,
+        n,
+        water,
+        (layout.water_temperature, 1.0),
+        Phase::Water,
+        0,
+    );
     let mut set = 1;
-    for w in sim.walls() {
+    for (k, w) in sim.walls().iter().enumerate() {
         let m = w.particles.len();
         f.position.extend_from_slice(&w.particles.position);
         f.velocity.extend_from_slice(&w.particles.velocity);
         f.pressure.extend_from_slice(&w.pressure);
         f.density.extend_from_slice(&w.particles.density);
-        extend_constant(&mut f, m, layout.water_temperature, 0.0, Phase::Wall, set);
-        f.force.resize(f.position.len(), Vector::zeros());
+        let phase = if layout.paddle == Some(k) {
+            Phase::Paddle
+        } else {
+            Phase::Wall
+        };
+        extend_thermal(&mut f, m, None, (layout.water_temperature, 0.0), phase, set);
         set += 1;
     }
-    for (i, body) in layout.bodies.iter().enumerate() {
+    for i in 0..sim.n_structures() {
         let Some(s) = sim.structure(i) else { continue };
         let m = s.len();
         f.position.extend_from_slice(s.positions());
         f.velocity.extend_from_slice(s.velocities());
         f.pressure
             .extend_from_slice(sim.structure_pressure(i).unwrap_or(&[]));
-        f.pressure.resize(f.position.len(), 0.0);
         f.density
             .extend(s.masses().iter().zip(s.volumes()).map(|(m, v)| m / v));
-        let phase = if matches!(body, Body::Paddle) {
-            Phase::Paddle
-        } else {
-            Phase::Ice
-        };
-        extend_constant(&mut f, m, layout.body_temperature[i], 0.0, phase, set);
         f.force
             .extend_from_slice(sim.structure_forces(i).unwrap_or(&[]));
-        f.force.resize(f.position.len(), Vector::zeros());
+        let law = sim.structure_material(i).zip(sim.structure_enthalpy(i));
+        let t0 = layout
+            .body_temperature
+            .get(i)
+            .copied()
+            .unwrap_or(layout.water_temperature);
+        extend_thermal(&mut f, m, law, (t0, 0.0), Phase::Ice, set);
         set += 1;
     }
     f
-}
-
-/// Appends `m` particles' constant temperature, liquid fraction, phase and set.
-fn extend_constant(
-    f: &mut ParticleFrame,
-    m: usize,
-    temperature: f64,
-    phi: f64,
-    phase: Phase,
-    set: i32,
-) {
-    let n = f.temperature.len() + m;
-    f.temperature.resize(n, temperature);
-    f.liquid_fraction.resize(n, phi);
-    f.phase.resize(n, phase);
-    f.set.resize(n, set);
-    f.free_surface.resize(n, false);
 }
 
 /// What a run cost, by module (s).
@@ -180,6 +203,8 @@ pub struct Recorder {
     header: String,
     pvd: Vec<(f64, String)>,
     energy0: Option<f64>,
+    /// Melted ice mass of the last step (kg per unit depth; converted plus partly melted).
+    melted: f64,
     box_lo: Vector<2>,
     box_hi: Vector<2>,
     /// Costs so far.
@@ -209,15 +234,15 @@ impl Recorder {
         for p in &probes.pressure {
             header.push_str(&format!(",p_x{}_y{}", p[0], p[1]));
         }
-        for b in &layout.bodies {
-            match b {
-                Body::Paddle => header.push_str(",paddle_x,paddle_force_x"),
-                Body::Plate { index: i, .. } => header.push_str(&format!(
-                    ",plate{i}_dx,plate{i}_dy,plate{i}_angle,plate{i}_bend,plate{i}_force_x,plate{i}_force_y"
-                )),
-            }
+        if layout.paddle.is_some() {
+            header.push_str(",paddle_x");
         }
-        header.push_str(",fluid_kinetic,fluid_potential,structure_kinetic,max_speed");
+        for i in 0..layout.bodies.len() {
+            header.push_str(&format!(
+                ",plate{i}_dx,plate{i}_dy,plate{i}_angle,plate{i}_bend,plate{i}_force_x,plate{i}_force_y,plate{i}_mass"
+            ));
+        }
+        header.push_str(",melted_mass,fluid_kinetic,fluid_potential,structure_kinetic,max_speed");
         let margin = (layout.dx * 4.0).max(0.05);
         Ok(Self {
             out: out.to_path_buf(),
@@ -233,6 +258,7 @@ impl Recorder {
             header,
             pvd: Vec::new(),
             energy0: None,
+            melted: 0.0,
             costs: Costs::default(),
         })
     }
@@ -252,6 +278,15 @@ impl Recorder {
             let v = pressure_at(fluid, sim.isph().kernel(), &Vector::<2>::new(p[0], p[1]));
             row.push_str(&format!(",{v:.6e}"));
         }
+        if let Some(k) = l.paddle {
+            let face = sim.walls()[k]
+                .particles
+                .position
+                .iter()
+                .map(|p| p[0])
+                .fold(f64::NEG_INFINITY, f64::max);
+            row.push_str(&format!(",{:.6e}", face + 0.5 * l.dx));
+        }
         let mut ke_s = 0.0;
         for (i, b) in l.bodies.iter().enumerate() {
             let Some(s) = sim.structure(i) else { continue };
@@ -260,26 +295,25 @@ impl Recorder {
                 .unwrap_or(&[])
                 .iter()
                 .fold(Vector::<2>::zeros(), |a, f| a + f);
-            match b {
-                Body::Paddle => {
-                    let x = s
-                        .positions()
-                        .iter()
-                        .map(|p| p[0])
-                        .fold(f64::NEG_INFINITY, f64::max)
-                        + 0.5 * l.dx;
-                    row.push_str(&format!(",{x:.6e},{:.6e}", force[0]));
-                }
-                Body::Plate { initial, .. } => {
-                    ke_s += s.kinetic_energy();
-                    let (d, theta, bend) = rigid_fit(initial, s.positions());
-                    row.push_str(&format!(
-                        ",{:.6e},{:.6e},{theta:.6e},{bend:.6e},{:.6e},{:.6e}",
-                        d[0], d[1], force[0], force[1]
-                    ));
-                }
-            }
+            ke_s += s.kinetic_energy();
+            let mass: f64 = s.masses().iter().sum();
+            // After melting removed particles, the pairing with the initial positions is
+            // lost: the centroid's displacement is still defined, angle and bending are not.
+            let (d, theta, bend) = if s.len() == b.initial.len() {
+                rigid_fit(&b.initial, s.positions())
+            } else {
+                (
+                    centroid(s.positions()) - centroid(&b.initial),
+                    f64::NAN,
+                    f64::NAN,
+                )
+            };
+            row.push_str(&format!(
+                ",{:.6e},{:.6e},{theta:.6e},{bend:.6e},{:.6e},{:.6e},{mass:.6e}",
+                d[0], d[1], force[0], force[1]
+            ));
         }
+        row.push_str(&format!(",{:.6e}", self.melted));
         let p = &fluid.particles;
         let ke: f64 = (0..p.len())
             .map(|i| 0.5 * p.mass[i] * p.velocity[i].norm_squared())
@@ -369,6 +403,9 @@ impl Observer<SceneKernel, 2> for Recorder {
         self.costs.assemble += report.fluid.assemble_seconds;
         self.costs.solve += report.fluid.solve_seconds;
         self.costs.steps += 1;
+        if let Some(h) = &report.heat {
+            self.melted = h.melted_mass;
+        }
         let eps = 1e-9 * report.dt;
         if report.time >= self.next_probe - eps {
             self.sample(sim, report.step, report.dt);

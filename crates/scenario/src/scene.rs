@@ -33,6 +33,9 @@ pub struct Scene {
     /// Floating plates (ice floes).
     #[serde(default)]
     pub plate: Vec<PlateSpec>,
+    /// Heat conduction and melting (none: off).
+    #[serde(default)]
+    pub heat: Option<HeatSpec>,
     /// The coupling's numerics.
     #[serde(default)]
     pub coupling: CouplingSpec,
@@ -247,6 +250,13 @@ pub enum PlateConstraint {
     Fixed,
 }
 
+/// `[heat]`, an empty table whose presence switches on heat conduction over water and
+/// plates with melting (PHYSICS.md §3; water `floe_heat::SinglePhase::water`, plates
+/// `floe_heat::MeltingSolid::ice`, walls adiabatic, `floe_heat::HeatParams::default`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HeatSpec {}
+
 /// `[coupling]`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -438,6 +448,7 @@ impl Scene {
                 temperature: -1.0,
                 constraint: PlateConstraint::Free,
             }],
+            heat: Some(HeatSpec {}),
             coupling: CouplingSpec { relaxation: 0.5 },
             probes: Probes {
                 gauges: vec![2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0],

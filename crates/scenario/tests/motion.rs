@@ -3,10 +3,10 @@
 //! is exact for quadratics and its errors are typed.
 
 use approx::assert_relative_eq;
-use floe_elastic::{Motion, Structure};
+use floe_elastic::Motion;
 use floe_kernel::Vector;
 use floe_scenario::Error;
-use floe_scenario::motion::{DrivenWall, PaperPiston, RampedSinusoid, TimeSeries};
+use floe_scenario::motion::{PaperPiston, RampedSinusoid, TimeSeries};
 use std::f64::consts::PI;
 
 /// Largest `|v(t) − (x(t+h) − x(t−h))/2h|` over `times`. The central difference errs by
@@ -130,30 +130,4 @@ fn time_series_csv_errors_are_typed() {
     // Comments and a header are fine.
     let ok = TimeSeries::parse_csv("# piston\nt,x\n0,0\n\n1,0.1\n2,0.4\n", "ok.csv").unwrap();
     assert_relative_eq!(ok.displacement(2.0), 0.4);
-}
-
-/// A driven wall sits where its motion says after each advance, whatever force it gets.
-#[test]
-fn driven_wall_follows_its_motion() {
-    let m = PaperPiston {
-        stroke: 0.1,
-        period: 1.5,
-    };
-    let pts = vec![Vector::<2>::new(-0.01, 0.01), Vector::<2>::new(-0.01, 0.03)];
-    let mut w = DrivenWall::new(pts.clone(), 4e-4, 1000.0, Box::new(m)).unwrap();
-    w.external_forces_mut()[0] = Vector::<2>::new(1e6, 0.0);
-    let mut t = 0.0;
-    for dt in [0.01, 0.2, 0.013] {
-        assert_eq!(w.advance(dt).unwrap(), 1);
-        t += dt;
-        for (x, r) in w.positions().iter().zip(&pts) {
-            assert_eq!(*x, Motion::<2>::position(&m, r, t));
-        }
-        assert_eq!(w.velocities()[1], Motion::<2>::velocity(&m, &pts[1], t));
-    }
-    assert!(w.advance(-1.0).is_err());
-    w.remove_particles(&[0]).unwrap();
-    assert_eq!(w.len(), 1);
-    assert!(w.remove_particles(&[0]).is_err());
-    assert!(DrivenWall::<2>::new(vec![], 1.0, 1.0, Box::new(m)).is_err());
 }

@@ -33,11 +33,15 @@ fn small_scene_writes_parseable_output() {
     let csv = std::fs::read_to_string(out.join("probes.csv")).unwrap();
     let mut lines = csv.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    assert!(
-        header.contains(&"eta_x0.3")
-            && header.contains(&"plate0_dy")
-            && header.contains(&"paddle_x")
-    );
+    for c in [
+        "eta_x0.3",
+        "plate0_dy",
+        "paddle_x",
+        "melted_mass",
+        "plate0_mass",
+    ] {
+        assert!(header.contains(&c), "no {c}");
+    }
     let rows: Vec<Vec<f64>> = lines
         .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
         .collect();
@@ -80,8 +84,18 @@ fn small_scene_writes_parseable_output() {
         let phase = data_array(&vtu, "phase");
         assert_eq!(
             phase.iter().filter(|&&p| p == 3.0).count(),
-            summary.particles.2 - 3 * 20
+            summary.particles.2
         );
+        assert_eq!(phase.iter().filter(|&&p| p == 2.0).count(), 3 * 20);
+        // Heat is on: water at 20 °C, ice at −1 °C (it warms by conduction, never above 0).
+        let temp = data_array(&vtu, "temperature");
+        for (t, p) in temp.iter().zip(&phase) {
+            match *p as i32 {
+                3 => assert!((-1.0..=0.0).contains(t), "ice at {t}"),
+                0 => assert!((-1.0..=20.0).contains(t), "water at {t}"),
+                _ => assert_eq!(*t, 20.0),
+            }
+        }
     }
 
     // PNG pictures decode, 1600 pixels wide.

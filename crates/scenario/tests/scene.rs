@@ -2,7 +2,7 @@
 //! trips, every rule of `floe check` rejects with the key named, and the loader never panics.
 
 use floe_scenario::scene::BUNDLED;
-use floe_scenario::{Body, Error, Scene};
+use floe_scenario::{Error, Scene};
 use proptest::prelude::*;
 
 fn seed() -> &'static str {
@@ -107,11 +107,15 @@ fn small_tank_builds_with_expected_counts() {
     let built = scene.build().unwrap();
     let sim = &built.simulation;
     let (dx, n) = (0.02, 3);
-    let walls: usize = sim.walls().iter().map(|w| w.particles.len()).sum();
-    assert_eq!(walls, n * (50 + 2 * n) + n * 25);
-    assert_eq!(built.layout.bodies[0], Body::Paddle);
-    assert_eq!(sim.structure(0).unwrap().len(), n * 20);
-    assert_eq!(sim.structure(1).unwrap().len(), 10 * 5);
+    // Tank (no left wall), then the paddle (3 layers × 0.4 m).
+    assert_eq!(built.layout.walls, ["tank", "paddle"]);
+    assert_eq!(built.layout.paddle, Some(1));
+    assert_eq!(sim.walls()[0].particles.len(), n * (50 + 2 * n) + n * 25);
+    assert_eq!(sim.walls()[1].particles.len(), n * 20);
+    assert_eq!(sim.n_structures(), 1);
+    assert_eq!(sim.structure(0).unwrap().len(), 10 * 5);
+    assert_eq!(built.layout.bodies[0].initial.len(), 10 * 5);
+    assert!(sim.heat().is_some());
     assert_eq!(
         sim.fluid().particles.len(),
         50 * 10 - built.layout.removed_fluid
