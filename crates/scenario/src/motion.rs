@@ -243,14 +243,7 @@ impl TimeSeries {
     pub fn displacement(&self, t: f64) -> f64 {
         let n = self.times.len();
         let t = t.clamp(self.times[0], self.times[n - 1]);
-        let k = self.segment(t);
-        let (h, s) = self.unit(k, t);
-        let (y0, y1, m0, m1) = (
-            self.values[k],
-            self.values[k + 1],
-            self.slopes[k] * h,
-            self.slopes[k + 1] * h,
-        );
+        let (_, s, [y0, y1, m0, m1]) = self.local(t);
         let h00 = (1.0 + 2.0 * s) * (1.0 - s) * (1.0 - s);
         let h10 = s * (1.0 - s) * (1.0 - s);
         let h01 = s * s * (3.0 - 2.0 * s);
@@ -264,14 +257,7 @@ impl TimeSeries {
         if t < self.times[0] || t > self.times[n - 1] {
             return 0.0;
         }
-        let k = self.segment(t);
-        let (h, s) = self.unit(k, t);
-        let (y0, y1, m0, m1) = (
-            self.values[k],
-            self.values[k + 1],
-            self.slopes[k] * h,
-            self.slopes[k + 1] * h,
-        );
+        let (h, s, [y0, y1, m0, m1]) = self.local(t);
         let d00 = 6.0 * s * (s - 1.0);
         let d10 = (1.0 - s) * (1.0 - 3.0 * s);
         let d01 = -d00;
@@ -279,10 +265,18 @@ impl TimeSeries {
         (d00 * y0 + d10 * m0 + d01 * y1 + d11 * m1) / h
     }
 
-    /// Segment length and the unit coordinate of `t` in segment `k`.
-    fn unit(&self, k: usize, t: f64) -> (f64, f64) {
+    /// For `t` in segment `k`: its length `h`, the unit coordinate `s` of `t`, and the
+    /// Hermite data `[y_k, y_{k+1}, h m_k, h m_{k+1}]`.
+    fn local(&self, t: f64) -> (f64, f64, [f64; 4]) {
+        let k = self.segment(t);
         let h = self.times[k + 1] - self.times[k];
-        (h, (t - self.times[k]) / h)
+        let data = [
+            self.values[k],
+            self.values[k + 1],
+            self.slopes[k] * h,
+            self.slopes[k + 1] * h,
+        ];
+        (h, (t - self.times[k]) / h, data)
     }
 }
 

@@ -13,14 +13,11 @@ use proptest::prelude::*;
 #[test]
 fn tank_wall_counts_are_exact() {
     for &(l, h, n, dx) in &[
-        (1.0, 0.5, 3, 0.1),
+        (1.0f64, 0.5f64, 3usize, 0.1f64),
         (16.0, 4.0, 3, 0.05),
         (2.0, 1.0, 4, 0.02),
     ] {
-        let (cl, ch) = (
-            (l / dx as f64).round() as usize,
-            (h / dx as f64).round() as usize,
-        );
+        let (cl, ch) = ((l / dx).round() as usize, (h / dx).round() as usize);
         let with = Tank {
             length: l,
             height: h,
