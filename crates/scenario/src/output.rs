@@ -216,7 +216,7 @@ fn colour(phase: Phase, temperature: f64) -> [u8; 3] {
 }
 
 /// A PNG picture of the frame: each particle a square of its spacing `dx`, coloured by
-/// temperature and phase ([`colour`]: cold blue, 0 °C white, warm red; ice lighter, walls
+/// temperature and phase (cold blue, 0 °C white, warm red; ice lighter, walls
 /// grey), on a white background, the box `[lo, hi]` mapped to `width` pixels across.
 ///
 /// # Errors
