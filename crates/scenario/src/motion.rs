@@ -32,7 +32,7 @@ fn e0<const D: usize>() -> Vector<D> {
 /// use floe_elastic::Motion;
 /// use floe_scenario::motion::PaperPiston;
 /// let p = PaperPiston { stroke: 0.1, period: 1.5 };
-/// let x0 = nalgebra::Vector2::new(0.0, 0.5);
+/// let x0 = floe_kernel::Vector::<2>::new(0.0, 0.5);
 /// assert_eq!(p.position(&x0, 0.0), x0);
 /// assert!((p.position(&x0, 0.75)[0] - 0.2).abs() < 1e-12); // half a period: x = +S
 /// ```
