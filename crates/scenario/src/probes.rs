@@ -172,6 +172,54 @@ pub fn frame(sim: &SceneSimulation, layout: &Layout) -> ParticleFrame {
     f
 }
 
+/// The simulation's last good state ([`Simulation::last_good`], the start of a failed
+/// step) as a frame: fluid then structures (walls are not in the snapshot), temperatures
+/// from the snapshot's enthalpies where heat is on. Written after a failed step so that the
+/// state before the failure is kept.
+pub fn last_good_frame(sim: &SceneSimulation, layout: &Layout) -> ParticleFrame {
+    let snap = sim.last_good();
+    let mut f = ParticleFrame::default();
+    let sets = std::iter::once((
+        &snap.fluid,
+        Phase::Water,
+        &snap.fluid_enthalpy,
+        sim.fluid_material(),
+    ))
+    .chain(snap.structures.iter().enumerate().map(|(i, s)| {
+        let e = snap
+            .structure_enthalpy
+            .get(i)
+            .unwrap_or(&snap.fluid_enthalpy);
+        (s, Phase::Ice, e, sim.structure_material(i))
+    }));
+    for (set, (p, phase, e, law)) in sets.enumerate() {
+        f.position.extend_from_slice(&p.position);
+        f.velocity.extend_from_slice(&p.velocity);
+        f.density.extend_from_slice(&p.density);
+        if set == 0 {
+            f.pressure.extend_from_slice(&snap.pressure);
+        }
+        let t0 = match phase {
+            Phase::Water => layout.water_temperature,
+            _ => layout
+                .body_temperature
+                .get(set - 1)
+                .copied()
+                .unwrap_or(layout.water_temperature),
+        };
+        let phi = if phase == Phase::Water { 1.0 } else { 0.0 };
+        extend_thermal(
+            &mut f,
+            p.len(),
+            law.zip(Some(e.as_slice())),
+            (t0, phi),
+            phase,
+            set as i32,
+        );
+    }
+    f
+}
+
 /// What a run cost, by module (s).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Costs {

@@ -1,10 +1,11 @@
 //! A scene's run into an output folder: the effective scene (`scene.toml`), probes
 //! (`probes.csv`), snapshots (`particles.pvd`, `snapshots/`, `png/`) and `summary.csv`;
-//! after a failure everything recorded so far is written, with `failure.txt`.
+//! after a failure everything recorded so far is written, with `failure.txt` and the state
+//! at the start of the failed step (`snapshots/last_good.vtu`).
 
 use crate::build::{SceneKernel, SceneSimulation};
-use crate::output::{csv_text, write_atomic};
-use crate::probes::{Costs, Recorder};
+use crate::output::{csv_text, vtu_text, write_atomic};
+use crate::probes::{Costs, Recorder, last_good_frame};
 use crate::{Error, Result, Scene};
 use floe_coupling::Observer;
 use std::path::Path;
@@ -70,7 +71,8 @@ impl RunSummary {
 ///
 /// # Errors
 /// The scene's build errors and output errors. A failed step is not an error of this
-/// function: the run stops, everything recorded is written with `failure.txt`, and the
+/// function: the run stops, everything recorded is written with `failure.txt` and
+/// `snapshots/last_good.vtu` (fluid and structures at the start of the failed step), and the
 /// summary's `failure` says why.
 pub fn run_scene(
     scene: &Scene,
@@ -83,6 +85,7 @@ pub fn run_scene(
     let built = scene.build()?;
     let build_seconds = start.elapsed().as_secs_f64();
     let mut sim: SceneSimulation = built.simulation;
+    let built_layout = built.layout.clone();
     let mut rec = Recorder::new(
         out,
         built.layout,
@@ -105,6 +108,11 @@ pub fn run_scene(
     let failure = result.err().map(|e| e.to_string());
     if let Some(msg) = &failure {
         write_atomic(&out.join("failure.txt"), format!("{msg}\n").as_bytes())?;
+        let frame = last_good_frame(&sim, &built_layout);
+        write_atomic(
+            &out.join("snapshots/last_good.vtu"),
+            vtu_text(&frame).as_bytes(),
+        )?;
     }
     let m = sim.modules();
     let summary = RunSummary {

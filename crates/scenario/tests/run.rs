@@ -134,3 +134,50 @@ fn walk(dir: &Path) -> Vec<std::path::PathBuf> {
     }
     all
 }
+
+/// Stops the run with an error after `at` steps.
+struct StopAt {
+    at: u64,
+}
+
+impl floe_coupling::Observer<floe_scenario::build::SceneKernel, 2> for StopAt {
+    fn observe(
+        &mut self,
+        _sim: &floe_scenario::SceneSimulation,
+        report: &floe_coupling::StepReport<2>,
+    ) -> Result<(), String> {
+        if report.step >= self.at {
+            Err("stopped by the test".into())
+        } else {
+            Ok(())
+        }
+    }
+}
+
+/// A run that fails keeps what it recorded: probe rows up to the failure, `failure.txt`
+/// naming it, and the state at the start of the failed step in `snapshots/last_good.vtu`.
+#[test]
+fn failed_run_keeps_its_records() {
+    let mut scene = Scene::load("small_tank").unwrap();
+    scene.time.snapshot_interval = 0.0;
+    let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join("run_small_tank_failure");
+    let _ = std::fs::remove_dir_all(&out);
+    let summary = run_scene(&scene, &out, &mut [&mut StopAt { at: 3 }]).unwrap();
+    assert_eq!(summary.steps, 3);
+    let failure = std::fs::read_to_string(out.join("failure.txt")).unwrap();
+    assert!(
+        failure.contains("stopped by the test") && failure.contains("step 3"),
+        "{failure}"
+    );
+    assert_eq!(summary.failure.as_deref(), Some(failure.trim_end()));
+    let csv = std::fs::read_to_string(out.join("probes.csv")).unwrap();
+    // t = 0 and three steps (probe_interval 0: every step).
+    assert_eq!(csv.lines().count(), 1 + 4);
+    let vtu = std::fs::read_to_string(out.join("snapshots/last_good.vtu")).unwrap();
+    let n = summary.particles.0 + summary.particles.2;
+    assert!(
+        vtu.contains(&format!("NumberOfPoints=\"{n}\"")),
+        "walls are not in it"
+    );
+    assert_eq!(data_array(&vtu, "position").len(), 3 * n);
+}
