@@ -77,3 +77,52 @@ fn check_accepts_bundled_and_rejects_bad_scenes() {
     let list = String::from_utf8_lossy(&o.stdout);
     assert!(BUNDLED.iter().all(|(n, _)| list.contains(n)));
 }
+
+/// SIGINT stops a run after the step in progress: exit code 130, everything recorded kept
+/// (probes, summary, the last good state), `failure.txt` says why.
+#[test]
+fn sigint_stops_and_keeps_the_run() {
+    let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join("floe_cli_sigint");
+    let _ = std::fs::remove_dir_all(&out);
+    let mut child = Command::new(env!("CARGO_BIN_EXE_floe"))
+        .args([
+            "run",
+            "small_tank",
+            "--out",
+            out.to_str().unwrap(),
+            "--t-end",
+            "1000",
+        ])
+        .stdout(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    // Wait (at most 60 s) for the run to be under way: its first snapshot is written.
+    let first = out.join("png/frame_00000.png");
+    for _ in 0..600 {
+        if first.is_file() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(100));
+    }
+    assert!(first.is_file(), "the run did not start");
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    let kill = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), Some(130));
+    let failure = std::fs::read_to_string(out.join("failure.txt")).unwrap();
+    assert!(failure.contains("SIGINT"), "{failure}");
+    assert!(out.join("snapshots/last_good.vtu").is_file());
+    let summary = std::fs::read_to_string(out.join("summary.csv")).unwrap();
+    assert!(summary.contains("failure,"), "{summary}");
+    assert!(
+        std::fs::read_to_string(out.join("probes.csv"))
+            .unwrap()
+            .lines()
+            .count()
+            > 2
+    );
+}

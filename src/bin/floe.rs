@@ -7,7 +7,8 @@
 //! ```
 //!
 //! `SCENE` is a TOML scene file (`docs/scene-format.md`) or the name of a bundled scene
-//! (`floe list`).
+//! (`floe list`). An interrupted run (SIGINT, Ctrl-C) stops after the step in progress and
+//! writes everything it recorded, the last good state and its summary; it exits with 130.
 
 use clap::{Parser, Subcommand};
 use floe::coupling::{Observer, Simulation, StepReport};
@@ -16,7 +17,14 @@ use floe::scenario::{Scene, run_scene, scene::BUNDLED};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
+
+/// Set by the SIGINT handler; the progress observer stops the run at the next step.
+static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+
+/// The failure message of an interrupted run.
+const INTERRUPT: &str = "interrupted by SIGINT";
 
 /// Ice floes in water waves by SPH.
 #[derive(Parser)]
@@ -67,6 +75,9 @@ impl Observer<SceneKernel, 2> for Progress {
         _sim: &Simulation<SceneKernel, 2>,
         report: &StepReport<2>,
     ) -> Result<(), String> {
+        if INTERRUPTED.load(Ordering::SeqCst) {
+            return Err(INTERRUPT.into());
+        }
         let rate = report.step as f64 / self.start.elapsed().as_secs_f64().max(1e-9);
         self.bar
             .set_position((report.time / self.t_end * 1e6) as u64);
@@ -135,6 +146,9 @@ fn main() -> ExitCode {
                     return ExitCode::FAILURE;
                 }
             };
+            if let Err(e) = ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::SeqCst)) {
+                eprintln!("warning: no SIGINT handler ({e}): Ctrl-C will not save the run");
+            }
             let bar = ProgressBar::new(1_000_000);
             if let Ok(style) =
                 ProgressStyle::with_template("{bar:40} {percent:>3}% {msg} (ETA {eta})")
@@ -154,7 +168,13 @@ fn main() -> ExitCode {
                         println!("{k:>24} = {v}");
                     }
                     println!("wrote {}", out.display());
-                    if summary.failure.is_some() {
+                    if summary
+                        .failure
+                        .as_deref()
+                        .is_some_and(|f| f.contains(INTERRUPT))
+                    {
+                        ExitCode::from(130)
+                    } else if summary.failure.is_some() {
                         ExitCode::from(2)
                     } else {
                         ExitCode::SUCCESS
