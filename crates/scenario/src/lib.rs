@@ -1,9 +1,29 @@
 //! # floe-scenario — scenes, geometry, motions, probes and output
 //!
-//! *Skeleton: this crate is being built (issue 7).* It will hold what users touch first:
-//! geometry builders (tanks with wall layers, sloped beaches, piston paddles, floating
-//! plates), prescribed motions (the paper's piston, eq. 15), scenes in Rust and TOML, probes
-//! (wave gauges, melted mass, plate motion), ParaView/CSV/PNG output and checkpoints, and the
-//! paper's wave-flume scene.
+//! What users touch first:
+//! - [`geometry`]: particles of boxes and polygons on one lattice, tanks with wall layers,
+//!   sloped beaches, piston paddles, floating plates at their hydrostatic draft;
+//! - [`motion`]: prescribed wall motions (the paper's piston, eq. 15; a ramped sinusoid; a
+//!   CSV time series), for the piston's moving wall;
+//! - [`scene`]: the [`Scene`] struct, in Rust or TOML, validated before anything runs, and
+//!   the bundled scenes; [`build`](mod@build): a scene's [`Simulation`](floe_coupling::Simulation);
+//! - [`probes`] and [`output`]: wave gauges, pressure probes, body motion and energies as
+//!   CSV, ParaView particle files, PNG pictures, all written atomically;
+//! - [`run`](mod@run): a scene's run into its output folder, with its summary.
 
 #![warn(missing_docs)]
+
+pub mod analysis;
+pub mod build;
+pub mod error;
+pub mod geometry;
+pub mod motion;
+pub mod output;
+pub mod probes;
+pub mod run;
+pub mod scene;
+
+pub use build::{Body, Built, Layout, SceneSimulation};
+pub use error::{Error, Result};
+pub use run::{RunSummary, run_scene};
+pub use scene::Scene;
