@@ -7,8 +7,9 @@
 //! ```
 //! Writes `pressure_p1.csv` (t*, p* after every step) and `summary.csv` (resolution, how far
 //! the run got, the error that stopped it if any, wall time). `AV_ALPHA > 0` switches on
-//! the artificial viscosity with velocity scale `√(g H)`. Not yet stable over the whole run
-//! (issue 3): the summary says where it stopped.
+//! the artificial viscosity with velocity scale `√(g H)`. At 30 over H the run reaches
+//! t* = 7, but the pressure at P1 arrives late (t* = 2.84 against 2.49) and its plateau is
+//! far below the experiment's (issue 3).
 
 mod common;
 
