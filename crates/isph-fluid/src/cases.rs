@@ -605,6 +605,50 @@ pub fn martin_moyce(
     })
 }
 
+/// Reference points `(x, y)` from the text of a CSV file: lines starting with `#` and lines
+/// whose first two fields are not numbers (headers) are skipped.
+pub fn reference_points(text: &str) -> Vec<(f64, f64)> {
+    text.lines()
+        .filter(|l| !l.starts_with('#'))
+        .filter_map(|l| {
+            let mut c = l.split(',').map(|v| v.trim().parse::<f64>());
+            match (c.next(), c.next()) {
+                (Some(Ok(x)), Some(Ok(y))) => Some((x, y)),
+                _ => None,
+            }
+        })
+        .collect()
+}
+
+/// The surge front's error against a reference `(T, Z)`: the relative RMS error
+/// `√(mean ((Z(T_k − s) − Z_k)/Z_k)²)` of the history linearly interpolated, minimised over
+/// release shifts `s` in steps of 0.01 within `±max_shift`; returns `(s, error)`
+/// (`(0, ∞)` for an empty history or reference).
+pub fn front_error(history: &[(f64, f64)], reference: &[(f64, f64)], max_shift: f64) -> (f64, f64) {
+    if history.len() < 2 || reference.is_empty() {
+        return (0.0, f64::INFINITY);
+    }
+    let at = |t: f64| {
+        let k = history
+            .partition_point(|&(ti, _)| ti < t)
+            .clamp(1, history.len() - 1);
+        let ((t0, z0), (t1, z1)) = (history[k - 1], history[k]);
+        z0 + (z1 - z0) * ((t - t0) / (t1 - t0)).clamp(0.0, 1.0)
+    };
+    let rms = |shift: f64| {
+        let sum: f64 = reference
+            .iter()
+            .map(|&(t, z)| ((at(t - shift) - z) / z).powi(2))
+            .sum();
+        (sum / reference.len() as f64).sqrt()
+    };
+    let steps = (max_shift / 0.01).round() as i64;
+    (-steps..=steps)
+        .map(|k| k as f64 * 0.01)
+        .map(|s| (s, rms(s)))
+        .fold((0.0, f64::INFINITY), |a, x| if x.1 < a.1 { x } else { a })
+}
+
 /// Result of [`buchner`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct DamBreakPressure {

@@ -1,7 +1,7 @@
 //! Dam break of a square column (n² = 1) against Martin & Moyce (1952).
 
 use floe_isph::FluidParams;
-use floe_isph::cases::martin_moyce;
+use floe_isph::cases::{front_error, martin_moyce, reference_points};
 
 /// Reference `(T, Z)` from `tests/reference/damBreak_MartinMoyce1952_n2eq1_front.csv`.
 fn reference() -> Vec<(f64, f64)> {
@@ -9,33 +9,7 @@ fn reference() -> Vec<(f64, f64)> {
         env!("CARGO_MANIFEST_DIR"),
         "/../../tests/reference/damBreak_MartinMoyce1952_n2eq1_front.csv"
     );
-    std::fs::read_to_string(path)
-        .unwrap()
-        .lines()
-        .filter(|l| !l.starts_with('#') && !l.starts_with('T'))
-        .map(|l| {
-            let mut c = l.split(',').map(|v| v.trim().parse::<f64>().unwrap());
-            (c.next().unwrap(), c.next().unwrap())
-        })
-        .collect()
-}
-
-/// `Z` at time `t` by linear interpolation of the history.
-fn at(history: &[(f64, f64)], t: f64) -> f64 {
-    let k = history
-        .partition_point(|&(ti, _)| ti < t)
-        .clamp(1, history.len() - 1);
-    let ((t0, z0), (t1, z1)) = (history[k - 1], history[k]);
-    z0 + (z1 - z0) * ((t - t0) / (t1 - t0)).clamp(0.0, 1.0)
-}
-
-/// Relative RMS error in Z over the reference points, release shifted by `shift` in T.
-fn rms(history: &[(f64, f64)], reference: &[(f64, f64)], shift: f64) -> f64 {
-    let sum: f64 = reference
-        .iter()
-        .map(|&(t, z)| ((at(history, t - shift) - z) / z).powi(2))
-        .sum();
-    (sum / reference.len() as f64).sqrt()
+    reference_points(&std::fs::read_to_string(path).unwrap())
 }
 
 /// Surge front for T ≤ 3.3 at 20 particles across (the CI resolution): the run completes,
@@ -60,15 +34,12 @@ fn martin_moyce_surge_front() {
     })
     .unwrap();
     assert!(r.stopped.is_none(), "stopped: {:?}", r.stopped);
-    let (shift, best) = (-30..=30)
-        .map(|k| k as f64 * 0.01)
-        .map(|s| (s, rms(&r.history, &reference, s)))
-        .fold((0.0, f64::INFINITY), |a, x| if x.1 < a.1 { x } else { a });
+    let (shift, best) = front_error(&r.history, &reference, 0.3);
     let e0 = e0.unwrap();
     println!(
         "Martin & Moyce, 20 across: RMS {:.3e} unshifted, {best:.3e} with shift {shift:+.2}; \
          energy max/initial {:.5}; {:?}",
-        rms(&r.history, &reference, 0.0),
+        front_error(&r.history, &reference, 0.0).1,
         e_max / e0,
         r.cost
     );
