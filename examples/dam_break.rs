@@ -9,6 +9,8 @@
 //! reaches T = 3.3 (RMS error in Z 3.2%, 3.2%, 5.1% with the best release shift).
 
 mod common;
+#[path = "common/dam_break_output.rs"]
+mod dam_break_output;
 
 use floe::isph::FluidParams;
 use floe::isph::cases::martin_moyce;
@@ -18,27 +20,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let t_end: f64 = common::arg(1, "T_END", 3.35)?;
     let out = common::out_dir(2, "out/dam_break")?;
     let r = martin_moyce(0.2, n, t_end, FluidParams::water(), |_, _| {})?;
-    let reached = r.history.last().map_or(0.0, |h| h.0);
-    println!("{:?}; reached T = {reached:.3}", r.cost);
-    if let Some(e) = &r.stopped {
-        println!("stopped: {e}");
-    }
-    common::write_csv(
-        &out.join("front.csv"),
-        "T,Z",
-        r.history.iter().map(|(t, z)| format!("{t:.5},{z:.5}")),
+    dam_break_output::write(
+        &out,
+        ("front.csv", "T,Z"),
+        &r.history,
+        ("n_across", n),
+        ("T", t_end),
+        r.stopped.as_deref(),
+        &r.cost,
     )?;
-    common::write_csv(
-        &out.join("summary.csv"),
-        "n_across,t_end,reached_T,stopped,fluid_particles,steps,wall_s",
-        [format!(
-            "{n},{t_end},{reached:.4},\"{}\",{},{},{:.3}",
-            r.stopped.as_deref().unwrap_or("").replace('"', "'"),
-            r.cost.fluid_particles,
-            r.cost.steps,
-            r.cost.wall_seconds
-        )],
-    )?;
-    println!("wrote {}", out.display());
     Ok(())
 }

@@ -12,6 +12,8 @@
 //! far below the experiment's (issue 3).
 
 mod common;
+#[path = "common/dam_break_output.rs"]
+mod dam_break_output;
 
 use floe::isph::cases::buchner;
 use floe::isph::{ArtificialViscosity, FluidParams};
@@ -29,27 +31,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         params.artificial_viscosity = Some(av);
     }
     let r = buchner(height, n, 0.16, t_end, params)?;
-    let reached = r.history.last().map_or(0.0, |h| h.0);
-    println!("{:?}; reached t* = {reached:.3}", r.cost);
-    if let Some(e) = &r.stopped {
-        println!("stopped: {e}");
-    }
-    common::write_csv(
-        &out.join("pressure_p1.csv"),
-        "t_star,p_star",
-        r.history.iter().map(|(t, p)| format!("{t:.5},{p:.5}")),
+    dam_break_output::write(
+        &out,
+        ("pressure_p1.csv", "t_star,p_star"),
+        &r.history,
+        ("n_over_h", n),
+        ("t_star", t_end),
+        r.stopped.as_deref(),
+        &r.cost,
     )?;
-    common::write_csv(
-        &out.join("summary.csv"),
-        "n_over_h,t_end,reached_t_star,stopped,fluid_particles,steps,wall_s",
-        [format!(
-            "{n},{t_end},{reached:.4},\"{}\",{},{},{:.3}",
-            r.stopped.as_deref().unwrap_or("").replace('"', "'"),
-            r.cost.fluid_particles,
-            r.cost.steps,
-            r.cost.wall_seconds
-        )],
-    )?;
-    println!("wrote {}", out.display());
     Ok(())
 }
