@@ -1,0 +1,1143 @@
+//! The paper's study (Meylan, Tran-Duc & Thamwattana, section 4; issue 8): the seed scene
+//! with waves and in still water, with elastic and with rigid ice, at several Δx, for 300 s.
+//! Writes `docs/validation/seed-study.md` with its tables, `seed-study.csv` and PNG figures.
+//!
+//! ```text
+//! cargo run --release --example seed_study -- [--dx 0.08,0.04,0.02] [--t-end 300]
+//!     [--scenes seed_wave_ice,seed_still_water,seed_wave_rigid_ice,seed_still_rigid_ice]
+//!     [--out out/seed-study] [--doc docs/validation] [--threads N] [--no-run]
+//! ```
+//!
+//! Every run lives in `OUT/dx<Δx>/<scene>/` (a `floe run` folder). A run that has reached
+//! `--t-end` for the same scene is analysed as it is; a run that stopped early continues from
+//! its checkpoint (written every 10 s of simulated time), so an interrupted study loses at
+//! most 10 s of each run; a folder of another scene is run again from the start.
+//! `--no-run` analyses what is there and lists what is missing. The study's cost is the sum
+//! of its runs' wall times (`study_run.csv` in each folder).
+//!
+//! Measured per run: wave height and length at the gauges 4–8 m from the paddle (in front of
+//! the plate) against linear theory and the paper; melted mass (kg per metre of flume width)
+//! at 100, 200 and 300 s and its ratio waves/still; where the ice melts (the top layer's share
+//! of `Σ φ m` in the ice); plate drift, heave, pitch and bending; particles, steps and wall
+//! time. The conduction-only reference for still water is the planar two-phase Stefan
+//! solution for ice at −1 °C in water at 20 °C (far field), over the plate's submerged
+//! faces.
+
+use clap::Parser;
+use floe::coupling::{Observer, StepReport};
+use floe::heat::analytic::erfc;
+use floe::kernel::Vector;
+use floe::scenario::analysis::{
+    gauge_records, piston_height_ratio, stokes_wavenumber, wave_height_and_length, wavenumber,
+};
+use floe::scenario::build::{SceneKernel, SceneSimulation};
+use floe::scenario::checkpoint::scene_hash;
+use floe::scenario::output::{ParticleFrame, Phase, png_bytes, write_atomic};
+use floe::scenario::scene::PlateModel;
+use floe::scenario::{Checkpoint, RunOptions, Scene, run_scene_with};
+use std::collections::BTreeMap;
+use std::f64::consts::PI;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+#[path = "common/plot.rs"]
+mod plot;
+
+type Failure = Box<dyn std::error::Error>;
+
+/// The study's command line.
+#[derive(Parser, Debug)]
+#[command(about = "The paper's study: waves vs still water, elastic vs rigid ice, vs Δx")]
+struct Args {
+    /// Particle spacings (m), comma separated.
+    #[arg(long, value_delimiter = ',', default_values_t = [0.08, 0.04, 0.02])]
+    dx: Vec<f64>,
+    /// Simulated time of every run (s).
+    #[arg(long, default_value_t = 300.0)]
+    t_end: f64,
+    /// Bundled scenes (or scene files), comma separated.
+    #[arg(long, value_delimiter = ',', default_values_t = [
+        "seed_wave_ice".to_string(), "seed_still_water".to_string(),
+        "seed_wave_rigid_ice".to_string(), "seed_still_rigid_ice".to_string()])]
+    scenes: Vec<String>,
+    /// Folder of the runs.
+    #[arg(long, default_value = "out/seed-study")]
+    out: PathBuf,
+    /// Folder of the document, its CSV and figures.
+    #[arg(long, default_value = "docs/validation")]
+    doc: PathBuf,
+    /// Worker threads (default: one per core).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Analyse the runs that are there; run nothing.
+    #[arg(long)]
+    no_run: bool,
+}
+
+/// Simulated time between checkpoints of a study run (s).
+const CHECKPOINT_INTERVAL: f64 = 10.0;
+/// The times at which melt and pictures are reported (s), as in the paper's Figure 1.
+const REPORT_TIMES: [f64; 4] = [0.0, 100.0, 200.0, 300.0];
+/// Gauges in front of the plate used for H and λ (m from the paddle), as in the flume study.
+const WAVE_GAUGES: [f64; 5] = [4.0, 5.0, 6.0, 7.0, 8.0];
+/// The paper's measured wave (H, λ) in m.
+const PAPER_WAVE: (f64, f64) = (0.32, 3.44);
+/// The paper's melt ratio waves/still at 300 s.
+const PAPER_RATIO: f64 = 1.78;
+
+fn main() -> Result<(), Failure> {
+    let args = Args::parse();
+    if let Some(n) = args.threads {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global()?;
+    }
+    std::fs::create_dir_all(args.doc.join("seed-study"))?;
+    let mut runs = Vec::new();
+    for &dx in &args.dx {
+        for name in &args.scenes {
+            let mut scene = Scene::load(name)?;
+            scene.resolution.dx = dx;
+            scene.time.t_end = args.t_end;
+            scene.time.checkpoint_interval = CHECKPOINT_INTERVAL;
+            scene.validate()?;
+            let dir = args.out.join(format!("dx{dx}")).join(&scene.name);
+            if !args.no_run {
+                ensure_run(&scene, &dir)?;
+            }
+            match analyse(&scene, &dir, &args.doc) {
+                Ok(r) => runs.push(r),
+                Err(e) => println!("{}: not analysed ({e})", dir.display()),
+            }
+        }
+    }
+    write_csv(&args.doc.join("seed-study.csv"), &runs)?;
+    plots(&args.doc, &runs)?;
+    write_doc(&args, &runs)?;
+    println!("wrote {}", args.doc.join("seed-study.md").display());
+    Ok(())
+}
+
+/// What a folder holds for `scene`: the simulated time reached, if the folder is a run of
+/// this scene (same scene apart from its end time and checkpoint interval).
+fn reached(scene: &Scene, dir: &Path) -> Result<Option<(f64, bool)>, Failure> {
+    let Ok(text) = std::fs::read_to_string(dir.join("scene.toml")) else {
+        return Ok(None);
+    };
+    let there = Scene::from_toml(&text, &scene.name)?;
+    if scene_hash(&there)? != scene_hash(scene)? {
+        return Ok(None);
+    }
+    let summary = Summary::read(dir)?;
+    Ok(Some((
+        summary.get("simulated_s")?,
+        !summary.text("failure").is_empty(),
+    )))
+}
+
+/// Runs `scene` into `dir` unless it is already there: continues from the checkpoint of a
+/// run of the same scene that stopped early, starts again otherwise. Adds the wall time to
+/// `study_run.csv`.
+fn ensure_run(scene: &Scene, dir: &Path) -> Result<(), Failure> {
+    let t_end = scene.time.t_end;
+    let checkpoint = dir.join("checkpoint.bin");
+    let (resume, before) = match reached(scene, dir)? {
+        Some((t, failed)) if failed || t >= t_end * (1.0 - 1e-12) => return Ok(()),
+        Some(_)
+            if Checkpoint::read(&checkpoint)
+                .is_ok_and(|c| c.check_scene(scene, &checkpoint).is_ok()) =>
+        {
+            let before = StudyRun::read(dir).or_else(|_| StudyRun::from_summary(dir))?;
+            (true, before)
+        }
+        _ => (false, StudyRun::default()),
+    };
+    println!(
+        "{}: {} at Δx = {} m to {t_end} s",
+        scene.name,
+        if resume { "continuing" } else { "running" },
+        scene.resolution.dx
+    );
+    let start = Instant::now();
+    let mut progress = Progress { next: 0.0, start };
+    let summary = run_scene_with(
+        scene,
+        dir,
+        RunOptions {
+            resume,
+            max_steps: None,
+        },
+        &mut [&mut progress],
+    )?;
+    before
+        .add(start.elapsed().as_secs_f64(), rayon::current_num_threads())
+        .write(dir)?;
+    if let Some(f) = summary.failure {
+        println!("{}: the run failed: {f}", scene.name);
+    }
+    Ok(())
+}
+
+/// Prints the simulated and wall time every 10 s of simulated time.
+struct Progress {
+    next: f64,
+    start: Instant,
+}
+
+impl Observer<SceneKernel, 2> for Progress {
+    fn observe(&mut self, sim: &SceneSimulation, _: &StepReport<2>) -> Result<(), String> {
+        if sim.time() >= self.next {
+            println!(
+                "  t = {:7.2} s, {} steps, {:.0} s of wall time",
+                sim.time(),
+                sim.steps(),
+                self.start.elapsed().as_secs_f64()
+            );
+            self.next += 10.0;
+        }
+        Ok(())
+    }
+}
+
+/// A run's `summary.csv` (`quantity,value`).
+struct Summary(BTreeMap<String, String>);
+
+impl Summary {
+    fn read(dir: &Path) -> Result<Self, Failure> {
+        let text = std::fs::read_to_string(dir.join("summary.csv"))?;
+        Ok(Self(
+            text.lines()
+                .skip(1)
+                .filter_map(|l| l.split_once(','))
+                .map(|(k, v)| (k.to_string(), v.to_string()))
+                .collect(),
+        ))
+    }
+
+    fn text(&self, key: &str) -> &str {
+        self.0.get(key).map_or("", String::as_str)
+    }
+
+    fn get(&self, key: &str) -> Result<f64, Failure> {
+        Ok(self
+            .0
+            .get(key)
+            .ok_or(format!("no {key} in summary.csv"))?
+            .parse()?)
+    }
+}
+
+/// The wall time a study run has cost over all its segments (`study_run.csv`).
+#[derive(Debug, Clone, Default)]
+struct StudyRun {
+    wall_s: f64,
+    segments: usize,
+    threads: usize,
+}
+
+impl StudyRun {
+    fn read(dir: &Path) -> Result<Self, Failure> {
+        let s = Summary(
+            std::fs::read_to_string(dir.join("study_run.csv"))?
+                .lines()
+                .skip(1)
+                .filter_map(|l| l.split_once(','))
+                .map(|(k, v)| (k.to_string(), v.to_string()))
+                .collect(),
+        );
+        Ok(Self {
+            wall_s: s.get("wall_s")?,
+            segments: s.get("segments")? as usize,
+            threads: s.get("threads")? as usize,
+        })
+    }
+
+    /// A run made by `floe run` alone: its summary's wall time and threads.
+    fn from_summary(dir: &Path) -> Result<Self, Failure> {
+        let s = Summary::read(dir)?;
+        Ok(Self {
+            wall_s: s.get("wall_s")?,
+            segments: 1,
+            threads: s.get("threads")? as usize,
+        })
+    }
+
+    fn add(self, wall_s: f64, threads: usize) -> Self {
+        Self {
+            wall_s: self.wall_s + wall_s,
+            segments: self.segments + 1,
+            threads: self.threads.max(threads),
+        }
+    }
+
+    fn write(&self, dir: &Path) -> Result<(), Failure> {
+        let text = format!(
+            "quantity,value\nwall_s,{}\nsegments,{}\nthreads,{}\n",
+            self.wall_s, self.segments, self.threads
+        );
+        Ok(write_atomic(&dir.join("study_run.csv"), text.as_bytes())?)
+    }
+}
+
+/// A run's `probes.csv`: the header and the rows that parse.
+struct Probes {
+    header: Vec<String>,
+    rows: Vec<Vec<f64>>,
+    text: String,
+}
+
+impl Probes {
+    fn read(dir: &Path) -> Result<Self, Failure> {
+        let text = std::fs::read_to_string(dir.join("probes.csv"))?;
+        let mut lines = text.lines();
+        let header = lines
+            .next()
+            .ok_or("probes.csv is empty")?
+            .split(',')
+            .map(str::to_string)
+            .collect::<Vec<_>>();
+        let rows = lines
+            .filter_map(|l| {
+                l.split(',')
+                    .map(|v| v.parse().ok())
+                    .collect::<Option<Vec<f64>>>()
+            })
+            .filter(|r| r.len() == header.len())
+            .collect();
+        Ok(Self { header, rows, text })
+    }
+
+    /// The column `name`.
+    fn column(&self, name: &str) -> Result<Vec<f64>, Failure> {
+        let c = self
+            .header
+            .iter()
+            .position(|h| h == name)
+            .ok_or(format!("no column {name} in probes.csv"))?;
+        Ok(self.rows.iter().map(|r| r[c]).collect())
+    }
+
+    /// The value of `name` in the last row at or before `t`; `None` past the last row.
+    fn at(&self, name: &str, t: f64) -> Result<Option<f64>, Failure> {
+        let (time, y) = (self.column("t")?, self.column(name)?);
+        if time.last().is_none_or(|&l| l < t - 1e-9) {
+            return Ok(None);
+        }
+        Ok(time.iter().rposition(|&s| s <= t + 1e-9).map(|k| y[k]))
+    }
+}
+
+/// One run's measured quantities.
+struct RunResult {
+    scene: Scene,
+    particles: [usize; 3],
+    steps: f64,
+    reached: f64,
+    wall_s: f64,
+    threads: usize,
+    fluid_share: f64,
+    failure: String,
+    /// (window, H, λ) of the gauges 4–8 m: 6–12 s and the last four periods.
+    waves: Vec<((f64, f64), f64, f64)>,
+    /// Melted mass (kg/m) at [`REPORT_TIMES`].
+    melt: Vec<Option<f64>>,
+    /// The top layer's share of `Σ φ m` of the ice, and `Σ φ m` (kg/m), at [`REPORT_TIMES`].
+    top_share: Vec<Option<(f64, f64)>>,
+    /// Melted mass against time, one point per second.
+    melt_series: Vec<(f64, f64)>,
+    /// Plate track (t, drift, heave, pitch in degrees, bend), one point per 0.1 s.
+    track: Vec<[f64; 5]>,
+    /// Pictures around the plate at [`REPORT_TIMES`]: (time, file name in the doc folder).
+    pictures: Vec<(f64, String)>,
+}
+
+impl RunResult {
+    fn waves(&self) -> bool {
+        self.scene.piston.is_some()
+    }
+
+    fn elastic(&self) -> bool {
+        self.scene
+            .plate
+            .first()
+            .is_some_and(|p| p.model == PlateModel::Elastic)
+    }
+
+    fn dx(&self) -> f64 {
+        self.scene.resolution.dx
+    }
+
+    fn label(&self) -> String {
+        format!(
+            "{}, {} ice, Δx = {} cm",
+            if self.waves() { "waves" } else { "still" },
+            if self.elastic() { "elastic" } else { "rigid" },
+            self.dx() * 100.0
+        )
+    }
+
+    /// µs of wall time per particle per step.
+    fn cost(&self) -> f64 {
+        1e6 * self.wall_s / (self.steps * self.particles.iter().sum::<usize>() as f64)
+    }
+}
+
+/// Everything measured from the run in `dir`.
+fn analyse(scene: &Scene, dir: &Path, doc: &Path) -> Result<RunResult, Failure> {
+    if reached(scene, dir)?.is_none() {
+        return Err("no run of this scene".into());
+    }
+    let summary = Summary::read(dir)?;
+    let cost = StudyRun::read(dir).or_else(|_| StudyRun::from_summary(dir))?;
+    let probes = Probes::read(dir)?;
+    let reached = summary.get("simulated_s")?;
+    let mut waves = Vec::new();
+    if let Some(p) = &scene.piston {
+        let mut windows = vec![(6.0, 12.0)];
+        if reached >= 30.0 {
+            windows.push((reached - 4.0 * p.period, reached));
+        }
+        for w in windows.into_iter().filter(|w| w.1 <= reached + 1e-9) {
+            let records = gauge_records(&probes.text, &WAVE_GAUGES, w.0, w.1)?;
+            let (h, l) = wave_height_and_length(&WAVE_GAUGES, &records, p.period)?;
+            waves.push((w, h, l));
+        }
+    }
+    let melt = REPORT_TIMES
+        .iter()
+        .map(|&t| probes.at("melted_mass", t))
+        .collect::<Result<Vec<_>, _>>()?;
+    let time = probes.column("t")?;
+    let decimate = |names: &[&str], every: f64| -> Result<Vec<Vec<f64>>, Failure> {
+        let cols = names
+            .iter()
+            .map(|n| probes.column(n))
+            .collect::<Result<Vec<_>, _>>()?;
+        let mut next = 0.0;
+        let mut out = Vec::new();
+        for (k, &t) in time.iter().enumerate() {
+            if t >= next - 1e-9 {
+                let mut row = vec![t];
+                row.extend(cols.iter().map(|c| c[k]));
+                out.push(row);
+                next += every;
+            }
+        }
+        Ok(out)
+    };
+    let melt_series = decimate(&["melted_mass"], 1.0)?
+        .into_iter()
+        .map(|r| (r[0], r[1]))
+        .collect();
+    let track = decimate(
+        &["plate0_dx", "plate0_dy", "plate0_angle", "plate0_bend"],
+        0.1,
+    )?
+    .into_iter()
+    .map(|r| [r[0], r[1], r[2], r[3].to_degrees(), r[4]])
+    .collect();
+    let snapshots = snapshot_files(dir)?;
+    let (mut top_share, mut pictures) = (Vec::new(), Vec::new());
+    for &t in &REPORT_TIMES {
+        let Some((ts, file)) = snapshots
+            .iter()
+            .filter(|(s, _)| (s - t).abs() < 0.5 * scene.time.snapshot_interval.max(1e-3))
+            .min_by(|a, b| (a.0 - t).abs().total_cmp(&(b.0 - t).abs()))
+        else {
+            top_share.push(None);
+            continue;
+        };
+        let frame = read_vtu(&dir.join(file))?;
+        top_share.push(top_layer_share(&frame, scene));
+        let name = format!(
+            "seed-study/dx{}_{}_t{:03}.png",
+            scene.resolution.dx,
+            scene.name,
+            ts.round() as i64
+        );
+        write_atomic(&doc.join(&name), &plate_picture(&frame, scene)?)?;
+        pictures.push((*ts, name));
+    }
+    Ok(RunResult {
+        scene: scene.clone(),
+        particles: [
+            summary.get("fluid_particles")? as usize,
+            summary.get("wall_particles")? as usize,
+            summary.get("structure_particles")? as usize,
+        ],
+        steps: summary.get("steps")?,
+        reached,
+        wall_s: cost.wall_s,
+        threads: cost.threads,
+        fluid_share: summary.get("fluid_s")? / summary.get("wall_s")?,
+        failure: summary.text("failure").to_string(),
+        waves,
+        melt,
+        top_share,
+        melt_series,
+        track,
+        pictures,
+    })
+}
+
+/// `(time, file)` of the snapshots in `dir/particles.pvd` (files relative to `dir`).
+fn snapshot_files(dir: &Path) -> Result<Vec<(f64, String)>, Failure> {
+    let text = std::fs::read_to_string(dir.join("particles.pvd"))?;
+    let attr = |line: &str, key: &str| -> Option<String> {
+        let rest = &line[line.find(&format!("{key}=\""))? + key.len() + 2..];
+        Some(rest[..rest.find('"')?].to_string())
+    };
+    Ok(text
+        .lines()
+        .filter_map(|l| Some((attr(l, "timestep")?.parse().ok()?, attr(l, "file")?)))
+        .collect())
+}
+
+/// The positions, temperatures, liquid fractions and phases of a snapshot (`.vtu`, ASCII, as
+/// written by `floe`).
+fn read_vtu(path: &Path) -> Result<ParticleFrame, Failure> {
+    let text = std::fs::read_to_string(path)?;
+    let array = |name: &str| -> Result<Vec<f64>, Failure> {
+        let key = format!("Name=\"{name}\"");
+        let at = text
+            .find(&key)
+            .ok_or(format!("{}: no array {name}", path.display()))?;
+        let body = &text[at..];
+        let start = body.find('>').ok_or("bad DataArray")? + 1;
+        let end = body.find("</DataArray>").ok_or("bad DataArray")?;
+        Ok(body[start..end]
+            .split_whitespace()
+            .map(str::parse)
+            .collect::<Result<_, _>>()?)
+    };
+    let (xyz, temperature) = (array("position")?, array("temperature")?);
+    let (phi, phase) = (array("liquid_fraction")?, array("phase")?);
+    let n = temperature.len();
+    if xyz.len() != 3 * n || phi.len() != n || phase.len() != n {
+        return Err(format!("{}: arrays of different lengths", path.display()).into());
+    }
+    let phase = phase
+        .iter()
+        .map(|&p| match p as i32 {
+            0 => Phase::Water,
+            2 => Phase::Paddle,
+            3 => Phase::Ice,
+            _ => Phase::Wall,
+        })
+        .collect();
+    Ok(ParticleFrame {
+        position: xyz
+            .chunks(3)
+            .map(|c| Vector::<2>::new(c[0], c[1]))
+            .collect(),
+        temperature,
+        liquid_fraction: phi,
+        phase,
+        ..ParticleFrame::default()
+    })
+}
+
+/// The top layer's share of the ice's `Σ φ m`, and `Σ φ m` (kg/m): the ice particles within
+/// half a spacing of the highest layer across the plate (its long axis from the particles'
+/// covariance), with `m = ρ_ice Δx²`. `None` without ice.
+fn top_layer_share(frame: &ParticleFrame, scene: &Scene) -> Option<(f64, f64)> {
+    let ice: Vec<(Vector<2>, f64)> = (0..frame.position.len())
+        .filter(|&i| frame.phase[i] == Phase::Ice)
+        .map(|i| (frame.position[i], frame.liquid_fraction[i]))
+        .collect();
+    if ice.is_empty() {
+        return None;
+    }
+    let n = ice.len() as f64;
+    let c = ice.iter().map(|p| p.0).sum::<Vector<2>>() / n;
+    let (mut sxx, mut syy, mut sxy) = (0.0, 0.0, 0.0);
+    for (p, _) in &ice {
+        let d = p - c;
+        sxx += d[0] * d[0];
+        syy += d[1] * d[1];
+        sxy += d[0] * d[1];
+    }
+    let theta = 0.5 * (2.0 * sxy).atan2(sxx - syy);
+    let normal = Vector::<2>::new(-theta.sin(), theta.cos());
+    let eta: Vec<f64> = ice.iter().map(|(p, _)| (p - c).dot(&normal)).collect();
+    let top = eta.iter().copied().fold(f64::NEG_INFINITY, f64::max) - 0.5 * scene.resolution.dx;
+    let mass = scene.plate[0].density * scene.resolution.dx.powi(2);
+    let total: f64 = ice.iter().map(|(_, phi)| phi * mass).sum();
+    let upper: f64 = ice
+        .iter()
+        .zip(&eta)
+        .filter(|(_, e)| **e > top)
+        .map(|((_, phi), _)| phi * mass)
+        .sum();
+    Some((if total > 0.0 { upper / total } else { 0.0 }, total))
+}
+
+/// A picture of the 5 m × 1.6 m around the plate, coloured by temperature and phase like
+/// the paper's Figure 1 (`png_bytes`).
+fn plate_picture(frame: &ParticleFrame, scene: &Scene) -> Result<Vec<u8>, Failure> {
+    let ice: Vec<Vector<2>> = (0..frame.position.len())
+        .filter(|&i| frame.phase[i] == Phase::Ice)
+        .map(|i| frame.position[i])
+        .collect();
+    let x = if ice.is_empty() {
+        scene
+            .plate
+            .first()
+            .map_or(0.5 * scene.tank.length, |p| p.centre)
+    } else {
+        ice.iter().map(|p| p[0]).sum::<f64>() / ice.len() as f64
+    };
+    let d = scene.water.depth;
+    let (lo, hi) = (
+        Vector::<2>::new(x - 2.5, d - 0.8),
+        Vector::<2>::new(x + 2.5, d + 0.8),
+    );
+    Ok(png_bytes(frame, scene.resolution.dx, lo, hi, 1000)?)
+}
+
+/// The melted thickness `s(t) = 2λ√(α_w t)` (m) of planar ice at `T_s0 < T_m` in contact with
+/// still water whose far field is at `T_∞ > T_m` (conduction only, the melt joining the
+/// water; Carslaw & Jaeger 1959 §11.2 with the liquid on the unbounded side): water
+/// `T = T_∞ − (T_∞ − T_m) erfc(−ξ)/erfc(−λ)`, ice
+/// `T = T_s0 + (T_m − T_s0) erfc(νξ)/erfc(νλ)`, `ξ = x/(2√(α_w t))`, `ν = √(α_w/α_i)`, and the
+/// Stefan condition `ρ_i L ṡ = q_w − q_i` at the front gives
+///
+/// ```text
+/// λ√π = k_w (T_∞ − T_m)/(ρ_i L α_w) · e^{−λ²}/erfc(−λ)
+///     − k_i (T_m − T_s0)/(ρ_i L √(α_i α_w)) · e^{−ν²λ²}/erfc(νλ),
+/// ```
+///
+/// solved by bisection (PHYSICS.md §3 values). A still tank exchanges heat by conduction
+/// only here (the fluid has no thermal buoyancy), so this is the still-water reference per
+/// unit area of submerged face.
+fn conduction_melt_depth(t: f64, t_water: f64, t_ice: f64) -> f64 {
+    use floe::heat::material::*;
+    let alpha_w = WATER_CONDUCTIVITY / (WATER_DENSITY * WATER_HEAT_CAPACITY);
+    let alpha_i = ICE_CONDUCTIVITY / (ICE_DENSITY * ICE_HEAT_CAPACITY);
+    let nu = (alpha_w / alpha_i).sqrt();
+    let rho_l = ICE_DENSITY * ICE_LATENT_HEAT;
+    // Fluxes at the front, times √(π t) / (ρ_i L √α_w), as functions of λ.
+    let water = WATER_CONDUCTIVITY * (t_water - ICE_MELTING_POINT) / (rho_l * alpha_w);
+    let ice = ICE_CONDUCTIVITY * (ICE_MELTING_POINT - t_ice) / (rho_l * (alpha_i * alpha_w).sqrt());
+    let f = |l: f64| {
+        water * (-l * l).exp() / erfc(-l)
+            - ice * (-nu * nu * l * l).exp() / erfc(nu * l)
+            - l * PI.sqrt()
+    };
+    let (mut lo, mut hi) = (0.0, 1.0);
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if f(mid) > 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    2.0 * 0.5 * (lo + hi) * (alpha_w * t).sqrt()
+}
+
+/// The still-water conduction reference of melted mass (kg/m) at `t`: the planar melt depth
+/// over the plate's submerged faces (bottom and both sides to the Archimedes draft).
+fn conduction_melt_mass(scene: &Scene, t: f64) -> Option<f64> {
+    let p = scene.plate.first()?;
+    let draft = p.density / scene.water.density * p.thickness;
+    let depth = conduction_melt_depth(t, scene.water.temperature, p.temperature);
+    Some(p.density * depth * (p.length + 2.0 * draft))
+}
+
+/// Plate motion over a run: final drift (m), heave and pitch (degrees) standard deviations
+/// over the last 30 s, and the largest bending (m) over the run.
+fn plate_motion(r: &RunResult) -> Option<(f64, f64, f64, f64)> {
+    let last = r.track.last()?;
+    let tail: Vec<&[f64; 5]> = r.track.iter().filter(|p| p[0] >= last[0] - 30.0).collect();
+    let std = |k: usize| {
+        let n = tail.len() as f64;
+        let m = tail.iter().map(|p| p[k]).sum::<f64>() / n;
+        (tail.iter().map(|p| (p[k] - m).powi(2)).sum::<f64>() / n).sqrt()
+    };
+    let bend = r.track.iter().map(|p| p[4]).fold(0.0, f64::max);
+    Some((last[1], std(2), std(3), bend))
+}
+
+/// Formats an optional number, `—` for none.
+fn opt(v: Option<f64>, digits: usize) -> String {
+    v.map_or("—".into(), |v| format!("{v:.digits$}"))
+}
+
+/// `seed-study.csv`: one row per run.
+fn write_csv(path: &Path, runs: &[RunResult]) -> Result<(), Failure> {
+    let header = "scene,dx_m,waves,elastic,fluid_particles,wall_particles,ice_particles,steps,\
+reached_s,wall_s,threads,us_per_particle_step,fluid_share,H_6_12s_m,lambda_6_12s_m,H_last_m,\
+lambda_last_m,melt_100s_kg_per_m,melt_200s_kg_per_m,melt_300s_kg_per_m,top_share_300s,\
+drift_m,heave_std_m,pitch_std_deg,max_bend_m,failure";
+    let rows = runs.iter().map(|r| {
+        let wave = |k: usize| r.waves.get(k).map(|w| (w.1, w.2));
+        let (h0, h1) = (wave(0), wave(1));
+        let m = plate_motion(r);
+        let e = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.6e}"));
+        format!(
+            "{},{},{},{},{},{},{},{},{},{:.1},{},{:.3},{:.3},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            r.scene.name,
+            r.dx(),
+            r.waves(),
+            r.elastic(),
+            r.particles[0],
+            r.particles[1],
+            r.particles[2],
+            r.steps,
+            r.reached,
+            r.wall_s,
+            r.threads,
+            r.cost(),
+            r.fluid_share,
+            e(h0.map(|w| w.0)),
+            e(h0.map(|w| w.1)),
+            e(h1.map(|w| w.0)),
+            e(h1.map(|w| w.1)),
+            e(r.melt[1]),
+            e(r.melt[2]),
+            e(r.melt[3]),
+            e(r.top_share[3].map(|s| s.0)),
+            e(m.map(|m| m.0)),
+            e(m.map(|m| m.1)),
+            e(m.map(|m| m.2)),
+            e(m.map(|m| m.3)),
+            r.failure.replace(',', ";"),
+        )
+    });
+    let mut text = format!("{header}\n");
+    for row in rows {
+        text.push_str(&row);
+        text.push('\n');
+    }
+    Ok(write_atomic(path, text.as_bytes())?)
+}
+
+/// `seed_study_melt.png` (melted mass against time, and the still-water conduction
+/// reference) and `seed_study_plate.png` (drift, heave, pitch, bending against time).
+fn plots(doc: &Path, runs: &[RunResult]) -> Result<(), Failure> {
+    use plot::{Panel, Series};
+    let style = |r: &RunResult| usize::from(r.waves()) + 2 * usize::from(!r.elastic());
+    let name = |r: &RunResult| r.label();
+    let every = |pts: &[(f64, f64)], dt: f64| -> Vec<(f64, f64)> {
+        let mut next = 0.0;
+        pts.iter()
+            .filter(|p| {
+                let keep = p.0 >= next - 1e-9;
+                if keep {
+                    next += dt;
+                }
+                keep
+            })
+            .copied()
+            .collect()
+    };
+    let mut melt = Vec::new();
+    for r in runs {
+        melt.push(Series {
+            name: name(r),
+            points: every(&r.melt_series, 10.0),
+            style: style(r) + 4 * usize::from(r.dx() < 0.06),
+        });
+    }
+    if let Some(r) = runs.iter().find(|r| !r.waves()) {
+        let t_end = runs.iter().map(|r| r.reached).fold(0.0, f64::max);
+        melt.push(Series {
+            name: "still water, conduction (planar Stefan)".into(),
+            points: (0..=30)
+                .map(|k| k as f64 * t_end / 30.0)
+                .filter_map(|t| Some((t, conduction_melt_mass(&r.scene, t)?)))
+                .collect(),
+            style: 5,
+        });
+    }
+    plot::line_plot(
+        &doc.join("seed_study_melt.png"),
+        1,
+        &[Panel {
+            title: "Melted mass Σ φ m of the ice plate".into(),
+            x_label: "t (s)".into(),
+            y_label: "kg per m of width".into(),
+            log_x: false,
+            log_y: false,
+            series: melt,
+        }],
+    )?;
+    // Drift over the whole run; heave, pitch and bending over its last 15 s.
+    let panel = |title: &str, y: &str, k: usize, only_elastic: bool, tail: bool| Panel {
+        title: title.into(),
+        x_label: "t (s)".into(),
+        y_label: y.into(),
+        log_x: false,
+        log_y: false,
+        series: runs
+            .iter()
+            .filter(|r| r.waves() && (!only_elastic || r.elastic()))
+            .map(|r| Series {
+                name: name(r),
+                points: if tail {
+                    r.track
+                        .iter()
+                        .filter(|p| p[0] >= r.reached - 15.0)
+                        .map(|p| (p[0], p[k]))
+                        .collect()
+                } else {
+                    every(
+                        &r.track.iter().map(|p| (p[0], p[k])).collect::<Vec<_>>(),
+                        5.0,
+                    )
+                },
+                style: style(r) + 4 * usize::from(r.dx() < 0.06),
+            })
+            .collect(),
+    };
+    plot::line_plot(
+        &doc.join("seed_study_plate.png"),
+        2,
+        &[
+            panel("Plate drift (centroid)", "x − x₀ (m)", 1, false, false),
+            panel("Heave, last 15 s", "y − y₀ (m)", 2, false, true),
+            panel("Pitch, last 15 s", "degrees", 3, false, true),
+            panel(
+                "Bending, last 15 s",
+                "deviation from rigid (m)",
+                4,
+                true,
+                true,
+            ),
+        ],
+    )?;
+    Ok(())
+}
+
+/// The machine: CPU model and core count (Linux), for the document.
+fn machine() -> String {
+    let cpu = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|t| {
+            t.lines()
+                .find_map(|l| l.strip_prefix("model name"))
+                .map(|l| l.trim_start_matches([' ', '\t', ':']).to_string())
+        })
+        .unwrap_or_else(|| "unknown CPU".into());
+    let cores = std::thread::available_parallelism().map_or(0, usize::from);
+    format!("{cpu}, {cores} cores")
+}
+
+/// `seed-study.md`.
+fn write_doc(args: &Args, runs: &[RunResult]) -> Result<(), Failure> {
+    let mut md = String::new();
+    let w = &mut md;
+    let dxs = args
+        .dx
+        .iter()
+        .map(|d| d.to_string())
+        .collect::<Vec<_>>()
+        .join(",");
+    writeln!(
+        w,
+        "# The paper's study: waves against still water, elastic against rigid ice\n"
+    )?;
+    writeln!(
+        w,
+        "Written by `cargo run --release --example seed_study -- --dx {dxs} --t-end {}` \
+         (issue 8); do not edit by hand. The scene is the paper's (Meylan, Tran-Duc & \
+         Thamwattana, section 4; PHYSICS.md §6): a 16 m flume, 1.2 m of water at 20 °C, the \
+         piston `x(t) = S cos(2πt/T − π)` with S = 0.1 m and T = 1.5 s, an 18° beach and a \
+         free 2 m × 0.5 m ice plate at −1 °C (E = 1e8 Pa), for 300 s. The still-water twin has \
+         no piston; the rigid variants replace the elastic plate by a rigid one. Machine: {}.\n",
+        args.t_end,
+        machine()
+    )?;
+    let missing: Vec<String> = args
+        .dx
+        .iter()
+        .flat_map(|d| args.scenes.iter().map(move |s| (d, s)))
+        .filter(|(d, s)| {
+            !runs.iter().any(|r| {
+                (r.dx() - **d).abs() < 1e-12
+                    && r.scene.name == **s
+                    && r.reached >= args.t_end - 1e-6
+            })
+        })
+        .map(|(d, s)| format!("{s} at Δx = {d} m"))
+        .collect();
+    if !missing.is_empty() {
+        writeln!(
+            w,
+            "**Not yet run to {} s:** {}. The tables show what the runs reached.\n",
+            args.t_end,
+            missing.join("; ")
+        )?;
+    }
+
+    writeln!(w, "## Runs and their cost\n")?;
+    writeln!(
+        w,
+        "| case | Δx (m) | fluid / wall / ice particles | steps | reached (s) | wall time | threads | µs per particle-step | fluid share |"
+    )?;
+    writeln!(w, "|---|---|---|---|---|---|---|---|---|")?;
+    for r in runs {
+        writeln!(
+            w,
+            "| {} | {} | {} / {} / {} | {} | {:.1}{} | {:.0} s ({:.1} h) | {} | {:.2} | {:.0}% |",
+            r.label(),
+            r.dx(),
+            r.particles[0],
+            r.particles[1],
+            r.particles[2],
+            r.steps,
+            r.reached,
+            if r.failure.is_empty() {
+                ""
+            } else {
+                " (failed)"
+            },
+            r.wall_s,
+            r.wall_s / 3600.0,
+            r.threads,
+            r.cost(),
+            100.0 * r.fluid_share
+        )?;
+    }
+    writeln!(
+        w,
+        "\nThe fluid share is the fluid step's part of the wall time (neighbours, PPE, \
+         shifting); the rest is the ice (its sub-steps), the interface, heat and output.\n"
+    )?;
+    for r in runs.iter().filter(|r| !r.failure.is_empty()) {
+        writeln!(
+            w,
+            "- {} failed at {:.2} s: {}",
+            r.label(),
+            r.reached,
+            r.failure
+        )?;
+    }
+
+    waves_section(w, runs)?;
+    melt_section(w, runs)?;
+    plate_section(w, runs)?;
+    cost_section(w, runs)?;
+    write_atomic(&args.doc.join("seed-study.md"), md.as_bytes())?;
+    Ok(())
+}
+
+/// Wave height and length in front of the plate.
+fn waves_section(w: &mut String, runs: &[RunResult]) -> Result<(), Failure> {
+    let Some(p) = runs.iter().find_map(|r| r.scene.piston.clone()) else {
+        return Ok(());
+    };
+    let depth = runs[0].scene.water.depth;
+    let k = wavenumber(p.period, depth, 9.81);
+    let (h_lin, l_lin) = (2.0 * p.stroke * piston_height_ratio(k, depth), 2.0 * PI / k);
+    writeln!(w, "\n## Waves in front of the plate\n")?;
+    writeln!(
+        w,
+        "H (twice the mean first-harmonic amplitude) and λ (from the phase slope) over the \
+         gauges at 4–8 m, as in the flume study (`piston_waves.md`). Linear theory: \
+         H = {h_lin:.3} m, λ = {l_lin:.3} m; the paper measured H = {} m, λ = {} m. The third-order \
+         Stokes wavelength of the measured H is given too: these waves are steep (ka ≈ 0.3). \
+         The window 6–12 s is the incident wave before reflections from the plate and the beach \
+         are back at the gauges; the last window is the last four periods of the run.\n",
+        PAPER_WAVE.0, PAPER_WAVE.1
+    )?;
+    writeln!(
+        w,
+        "| case | window (s) | H (m) | vs linear | vs paper | λ (m) | vs linear | vs paper | vs Stokes(H) |"
+    )?;
+    writeln!(w, "|---|---|---|---|---|---|---|---|---|")?;
+    for r in runs.iter().filter(|r| r.waves()) {
+        for &((t0, t1), h, l) in &r.waves {
+            let ls = 2.0 * PI / stokes_wavenumber(p.period, depth, h, 9.81);
+            writeln!(
+                w,
+                "| {} | {t0:.1}–{t1:.1} | {h:.3} | {:+.1}% | {:+.1}% | {l:.3} | {:+.1}% | {:+.1}% | {:+.1}% |",
+                r.label(),
+                100.0 * (h / h_lin - 1.0),
+                100.0 * (h / PAPER_WAVE.0 - 1.0),
+                100.0 * (l / l_lin - 1.0),
+                100.0 * (l / PAPER_WAVE.1 - 1.0),
+                100.0 * (l / ls - 1.0),
+            )?;
+        }
+    }
+    Ok(())
+}
+
+/// Melted mass, the ratio waves/still, where the ice melts, and the pictures.
+fn melt_section(w: &mut String, runs: &[RunResult]) -> Result<(), Failure> {
+    writeln!(w, "\n## Melting\n")?;
+    writeln!(
+        w,
+        "Melted mass = converted particles plus `Σ φ m` of the partly melted ones (PHYSICS.md \
+         §3), in kg per metre of flume width. The still-water reference is conduction only (the \
+         fluid has no thermal buoyancy): the planar two-phase Stefan solution for ice at −1 °C \
+         against water at 20 °C far away, over the submerged faces (bottom and sides to the \
+         draft); corners and the plate's settling make it an estimate.\n\n\
+         ![melted mass](seed_study_melt.png)\n"
+    )?;
+    writeln!(
+        w,
+        "| case | at 100 s | at 200 s | at 300 s | at the end | top layer's share at 300 s |"
+    )?;
+    writeln!(w, "|---|---|---|---|---|---|")?;
+    for r in runs {
+        let end = r
+            .melt_series
+            .last()
+            .map_or("—".into(), |(t, m)| format!("{m:.4} ({t:.0} s)"));
+        writeln!(
+            w,
+            "| {} | {} | {} | {} | {end} | {} |",
+            r.label(),
+            opt(r.melt[1], 4),
+            opt(r.melt[2], 4),
+            opt(r.melt[3], 4),
+            r.top_share[3].map_or("—".into(), |(s, m)| if m > 0.0 {
+                format!("{:.0}%", 100.0 * s)
+            } else {
+                "no melt".into()
+            }),
+        )?;
+    }
+    if let Some(r) = runs.iter().find(|r| !r.waves()) {
+        writeln!(
+            w,
+            "| still water, conduction reference | {} | {} | {} | | 0% (dry top) |",
+            opt(conduction_melt_mass(&r.scene, 100.0), 4),
+            opt(conduction_melt_mass(&r.scene, 200.0), 4),
+            opt(conduction_melt_mass(&r.scene, 300.0), 4),
+        )?;
+    }
+    writeln!(
+        w,
+        "\n**Ratio waves / still** (the paper: {PAPER_RATIO} at 300 s):\n"
+    )?;
+    writeln!(w, "| ice | Δx (m) | at 100 s | at 200 s | at 300 s |")?;
+    writeln!(w, "|---|---|---|---|---|")?;
+    for r in runs.iter().filter(|r| r.waves()) {
+        let Some(s) = runs
+            .iter()
+            .find(|s| !s.waves() && s.elastic() == r.elastic() && (s.dx() - r.dx()).abs() < 1e-12)
+        else {
+            continue;
+        };
+        let ratio = |k: usize| match (r.melt[k], s.melt[k]) {
+            (Some(a), Some(b)) if b > 0.0 => format!("{:.2}", a / b),
+            (Some(a), Some(_)) if a > 0.0 => "still: no melt".into(),
+            (Some(_), Some(_)) => "no melt".into(),
+            _ => "—".into(),
+        };
+        writeln!(
+            w,
+            "| {} | {} | {} | {} | {} |",
+            if r.elastic() { "elastic" } else { "rigid" },
+            r.dx(),
+            ratio(1),
+            ratio(2),
+            ratio(3)
+        )?;
+    }
+    let alpha_w = 0.598 / (1000.0 * 4182.0);
+    writeln!(
+        w,
+        "\nWhy the melt depends on Δx: the thermal boundary layer over 300 s is \
+         √(α_w t) = {:.1} mm in water, and the conduction melt depth is {:.1} mm, both well \
+         below every Δx here (and below the paper's 1 cm). SPH conducts heat across the \
+         interface over about one spacing: the flux is about k ΔT/Δx instead of \
+         k ΔT/√(π α t), and an ice particle must take ρ_i Δx² (c_i ΔT + L φ) of heat before it \
+         counts as melted, a heat that grows as Δx². Coarse runs therefore melt too little, \
+         and the melt grows under refinement until Δx resolves the boundary layer; the ratio \
+         waves/still at a Δx above it is a ratio of under-resolved fluxes, which is why it is \
+         reported per Δx with its trend and not as one number.\n",
+        1e3 * (alpha_w * 300.0f64).sqrt(),
+        1e3 * conduction_melt_depth(300.0, 20.0, -1.0)
+    )?;
+    writeln!(
+        w,
+        "### Pictures around the plate (temperature: blue cold, white 0 °C, red warm; ice lighter)\n"
+    )?;
+    for r in runs {
+        if r.pictures.is_empty() {
+            continue;
+        }
+        writeln!(w, "{}:\n", r.label())?;
+        writeln!(
+            w,
+            "| {} |",
+            r.pictures
+                .iter()
+                .map(|(t, _)| format!("t = {t:.0} s"))
+                .collect::<Vec<_>>()
+                .join(" | ")
+        )?;
+        writeln!(w, "|{}", "---|".repeat(r.pictures.len()))?;
+        writeln!(
+            w,
+            "| {} |\n",
+            r.pictures
+                .iter()
+                .map(|(t, f)| format!("![t = {t:.0} s]({f})"))
+                .collect::<Vec<_>>()
+                .join(" | ")
+        )?;
+    }
+    Ok(())
+}
+
+/// Plate motion and bending.
+fn plate_section(w: &mut String, runs: &[RunResult]) -> Result<(), Failure> {
+    writeln!(w, "\n## Plate motion\n")?;
+    writeln!(
+        w,
+        "The plate floats free (PHYSICS.md §6: the paper does not say how it is held), so the \
+         waves push it towards the beach. Heave and pitch are standard deviations over the last \
+         30 s; bending is the largest distance of an ice particle from the plate's best rigid \
+         motion over the run (round-off for rigid ice).\n\n![plate motion](seed_study_plate.png)\n"
+    )?;
+    writeln!(
+        w,
+        "| case | drift at the end (m) | heave (m) | pitch (°) | largest bending (m) |"
+    )?;
+    writeln!(w, "|---|---|---|---|---|")?;
+    for r in runs {
+        if let Some((d, h, p, b)) = plate_motion(r) {
+            writeln!(w, "| {} | {d:.3} | {h:.4} | {p:.2} | {b:.2e} |", r.label())?;
+        }
+    }
+    Ok(())
+}
+
+/// Elastic against rigid ice, and convergence with Δx.
+fn cost_section(w: &mut String, runs: &[RunResult]) -> Result<(), Failure> {
+    writeln!(w, "\n## Elastic against rigid ice\n")?;
+    writeln!(
+        w,
+        "| case | Δx (m) | melt at the end, elastic / rigid | wall time, elastic / rigid |"
+    )?;
+    writeln!(w, "|---|---|---|---|")?;
+    for e in runs.iter().filter(|r| r.elastic()) {
+        let Some(r) = runs
+            .iter()
+            .find(|r| !r.elastic() && r.waves() == e.waves() && (r.dx() - e.dx()).abs() < 1e-12)
+        else {
+            continue;
+        };
+        let last = |x: &RunResult| x.melt_series.last().map_or(0.0, |p| p.1);
+        let melt = if last(r) > 0.0 {
+            format!("{:.2}", last(e) / last(r))
+        } else {
+            format!("{:.3} / {:.3} kg/m", last(e), last(r))
+        };
+        writeln!(
+            w,
+            "| {} | {} | {melt} | {:.2} |",
+            if e.waves() { "waves" } else { "still" },
+            e.dx(),
+            e.wall_s / r.wall_s
+        )?;
+    }
+    Ok(())
+}
