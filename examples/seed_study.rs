@@ -918,6 +918,7 @@ fn write_doc(args: &Args, runs: &[RunResult]) -> Result<(), Failure> {
 
     waves_section(w, runs)?;
     melt_section(w, runs)?;
+    planar_section(w, args.t_end)?;
     plate_section(w, runs)?;
     cost_section(w, runs)?;
     write_atomic(&args.doc.join("seed-study.md"), md.as_bytes())?;
@@ -1138,6 +1139,100 @@ fn cost_section(w: &mut String, runs: &[RunResult]) -> Result<(), Failure> {
             e.dx(),
             e.wall_s / r.wall_s
         )?;
+    }
+    Ok(())
+}
+
+/// Planar melting in 1-D at the study's resolutions: water at `T_∞` on `x < 0` and ice at
+/// `T_s0` on `x > 0` (each at its own density, `floe-heat`'s default operator and explicit
+/// integrator, `h = 1.3 Δx`, insulated ends far from the front), run for `t_end`. Returns
+/// the melted mass per unit area `Σ φ m` (kg/m²), to be compared with
+/// `ρ_i s(t_end)` of [`conduction_melt_depth`], and the wall time.
+fn planar_melt(dx: f64, t_end: f64, t_water: f64, t_ice: f64) -> Result<(f64, f64), Failure> {
+    use floe::heat::material::{ICE_DENSITY, WATER_DENSITY};
+    use floe::heat::{Heat, HeatParams, MeltingSolid, SinglePhase, ThermalMaterial, ThermalSet};
+    use floe::kernel::{CubicSpline, ParticleSet, Periodicity, lattice};
+    let reach = (4.0 * 1.2e-6 * t_end).sqrt().max(8.0 * dx);
+    let n = (reach / dx).ceil() * dx;
+    let water_set = ParticleSet::<1>::from_lattice(
+        lattice::fill_box([-n].into(), [0.0].into(), dx)?,
+        dx,
+        WATER_DENSITY,
+    )?;
+    let ice_set = ParticleSet::<1>::from_lattice(
+        lattice::fill_box([0.0].into(), [n].into(), dx)?,
+        dx,
+        ICE_DENSITY,
+    )?;
+    let (water, ice) = (SinglePhase::water(), MeltingSolid::ice());
+    let mut e_water = vec![water.enthalpy(t_water, 1.0); water_set.len()];
+    let mut e_ice = vec![ice.enthalpy(t_ice, 0.0); ice_set.len()];
+    let mut heat = Heat::new(
+        CubicSpline::<1>::new(1.3 * dx)?,
+        HeatParams::default(),
+        Periodicity::none(),
+    )?;
+    let start = Instant::now();
+    let mut sets = [
+        ThermalSet::new(&water_set, &mut e_water, &water),
+        ThermalSet::new(&ice_set, &mut e_ice, &ice),
+    ];
+    heat.update_neighbours(&sets)?;
+    heat.step(&mut sets, t_end)?;
+    let melted = (0..ice_set.len())
+        .map(|i| ice.liquid_fraction(sets[1].enthalpy[i]) * ice_set.mass[i])
+        .sum();
+    Ok((melted, start.elapsed().as_secs_f64()))
+}
+
+/// The 1-D planar melt against Δx (the resolution the melt needs).
+fn planar_section(w: &mut String, t_end: f64) -> Result<(), Failure> {
+    let exact = floe::heat::material::ICE_DENSITY * conduction_melt_depth(t_end, 20.0, -1.0);
+    writeln!(
+        w,
+        "\n### What resolution the melt needs: planar melting in 1-D\n"
+    )?;
+    writeln!(
+        w,
+        "The same heat operator in 1-D: water at 20 °C against ice at −1 °C, no flow, for \
+         {t_end} s ([`planar_melt`](../../examples/seed_study.rs)); exact melted mass \
+         ρ_i s = {exact:.3} kg/m² (the similarity solution above). This is the still-water \
+         case's submerged face without the plate, the corners or the fluid's motion.\n"
+    )?;
+    writeln!(
+        w,
+        "| Δx (mm) | melted Σ φ m (kg/m²) | of the exact | wall time (ms) |"
+    )?;
+    writeln!(w, "|---|---|---|---|")?;
+    let mut within = None;
+    for dx in [0.08, 0.04, 0.02, 0.01, 0.005, 0.0025, 0.00125] {
+        let (m, wall) = planar_melt(dx, t_end, 20.0, -1.0)?;
+        let ratio = m / exact;
+        if (ratio - 1.0).abs() <= 0.1 && within.is_none() {
+            within = Some(dx);
+        } else if (ratio - 1.0).abs() > 0.1 {
+            within = None;
+        }
+        writeln!(
+            w,
+            "| {} | {m:.4} | {:.1}% | {:.1} |",
+            dx * 1e3,
+            100.0 * ratio,
+            wall * 1e3
+        )?;
+    }
+    match within {
+        Some(dx) => writeln!(
+            w,
+            "\nThe planar melt is within 10% of the exact from Δx = {} mm down; coarser \
+             spacings melt too little (none where one spacing of ice takes more heat than \
+             the face conducts in {t_end} s).",
+            dx * 1e3
+        )?,
+        None => writeln!(
+            w,
+            "\nThe planar melt is not within 10% of the exact at any Δx here."
+        )?,
     }
     Ok(())
 }
