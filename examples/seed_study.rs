@@ -119,8 +119,9 @@ fn main() -> Result<(), Failure> {
     Ok(())
 }
 
-/// What a folder holds for `scene`: the simulated time reached, if the folder is a run of
-/// this scene (same scene apart from its end time and checkpoint interval).
+/// What a folder holds for `scene`, if it is a run of this scene (the same scene apart from
+/// its end time and checkpoint interval): the simulated time reached and whether the run
+/// failed, from its `summary.csv`, or from its checkpoint when a killed run left none.
 fn reached(scene: &Scene, dir: &Path) -> Result<Option<(f64, bool)>, Failure> {
     let Ok(text) = std::fs::read_to_string(dir.join("scene.toml")) else {
         return Ok(None);
@@ -129,11 +130,15 @@ fn reached(scene: &Scene, dir: &Path) -> Result<Option<(f64, bool)>, Failure> {
     if scene_hash(&there)? != scene_hash(scene)? {
         return Ok(None);
     }
-    let summary = Summary::read(dir)?;
-    Ok(Some((
-        summary.get("simulated_s")?,
-        !summary.text("failure").is_empty(),
-    )))
+    if let Ok(summary) = Summary::read(dir) {
+        let failed = !summary.text("failure").is_empty();
+        return Ok(Some((summary.get("simulated_s")?, failed)));
+    }
+    let checkpoint = dir.join("checkpoint.bin");
+    Ok(Checkpoint::read(&checkpoint)
+        .ok()
+        .filter(|c| c.check_scene(scene, &checkpoint).is_ok())
+        .map(|c| (c.simulation.time, false)))
 }
 
 /// Runs `scene` into `dir` unless it is already there: continues from the checkpoint of a
@@ -148,7 +153,11 @@ fn ensure_run(scene: &Scene, dir: &Path) -> Result<(), Failure> {
             if Checkpoint::read(&checkpoint)
                 .is_ok_and(|c| c.check_scene(scene, &checkpoint).is_ok()) =>
         {
-            let before = StudyRun::read(dir).or_else(|_| StudyRun::from_summary(dir))?;
+            // A run killed before it wrote its summary leaves no record of its wall time: the
+            // study's cost then counts only what it ran itself.
+            let before = StudyRun::read(dir)
+                .or_else(|_| StudyRun::from_summary(dir))
+                .unwrap_or_default();
             (true, before)
         }
         _ => (false, StudyRun::default()),
@@ -160,7 +169,12 @@ fn ensure_run(scene: &Scene, dir: &Path) -> Result<(), Failure> {
         scene.resolution.dx
     );
     let start = Instant::now();
-    let mut progress = Progress { next: 0.0, start };
+    let mut progress = Progress {
+        next: 0.0,
+        start,
+        before: before.clone(),
+        dir: dir.to_path_buf(),
+    };
     let summary = run_scene_with(
         scene,
         dir,
@@ -179,10 +193,14 @@ fn ensure_run(scene: &Scene, dir: &Path) -> Result<(), Failure> {
     Ok(())
 }
 
-/// Prints the simulated and wall time every 10 s of simulated time.
+/// Prints the simulated and wall time every 10 s of simulated time, and records the wall
+/// time so far in `study_run.csv` (so that a killed run's cost is known to within 10 s of
+/// simulated time when it is continued).
 struct Progress {
     next: f64,
     start: Instant,
+    before: StudyRun,
+    dir: PathBuf,
 }
 
 impl Observer<SceneKernel, 2> for Progress {
@@ -194,7 +212,15 @@ impl Observer<SceneKernel, 2> for Progress {
                 sim.steps(),
                 self.start.elapsed().as_secs_f64()
             );
-            self.next += 10.0;
+            self.before
+                .clone()
+                .add(
+                    self.start.elapsed().as_secs_f64(),
+                    rayon::current_num_threads(),
+                )
+                .write(&self.dir)
+                .map_err(|e| e.to_string())?;
+            self.next = 10.0 * ((sim.time() / 10.0).floor() + 1.0);
         }
         Ok(())
     }
