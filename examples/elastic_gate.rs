@@ -5,7 +5,7 @@
 //! another SPH code gives 45.8 mm / 19.6 mm at E = 7.8 MPa.
 //!
 //! ```text
-//! cargo run --release --example elastic_gate -- [N_THICK=3] [E=12e6] [NU=0.4] [T_END=0.4] [RELAXATION=0.3] [OUT_DIR]
+//! cargo run --release --example elastic_gate -- [N_THICK=3] [E=12e6] [NU=0.4] [T_END=0.4] [RELAXATION=0.3] [OUT_DIR] [ITERATIONS=1]
 //! ```
 //! Writes `tip.csv` (t, horizontal and vertical tip displacement) and `summary.csv` (peaks,
 //! how far the run got, the error that stopped it if any, cost).
@@ -21,22 +21,28 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let t_end: f64 = common::arg(3, "T_END", 0.4)?;
     let relaxation: f64 = common::arg(4, "RELAXATION", 0.3)?;
     let out = common::out_dir(5, "out/elastic_gate")?;
+    let coupling_iterations: usize = common::arg(6, "ITERATIONS", 1)?;
     let run = elastic_gate(&ElasticGate {
         n_thick,
         youngs_modulus,
         poisson_ratio,
         t_end,
         relaxation,
+        coupling_iterations,
     })?;
     let peak = |f: fn(&floe::coupling::cases::GateSample) -> f64| {
         run.samples.iter().map(f).fold(0.0, f64::max)
     };
     let (px, py) = (peak(|s| s.dx), peak(|s| s.dy));
     let reached = run.samples.last().map_or(0.0, |s| s.t);
+    let iterations = run.samples.iter().map(|s| s.iterations).sum::<usize>() as f64
+        / run.samples.len().max(1) as f64;
+    let max_iterations = run.samples.iter().map(|s| s.iterations).max().unwrap_or(0);
     println!(
         "{n_thick} across, E = {youngs_modulus:.3e} Pa, ν = {poisson_ratio}, ω = {relaxation} \
          ({:?} particles): reached t = {reached:.4} s; peak tip displacement {:.1} mm \
-         horizontal, {:.1} mm vertical; {:.1} s{}",
+         horizontal, {:.1} mm vertical; coupling iterations {iterations:.1} per step (most \
+         {max_iterations}); {:.1} s{}",
         run.particles,
         1e3 * px,
         1e3 * py,
@@ -47,10 +53,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     );
     common::write_csv(
         &out.join("tip.csv"),
-        "t,dx,dy",
+        "t,dx,dy,coupling_iterations",
         run.samples
             .iter()
-            .map(|s| format!("{:.6},{:.6e},{:.6e}", s.t, s.dx, s.dy)),
+            .map(|s| format!("{:.6},{:.6e},{:.6e},{}", s.t, s.dx, s.dy, s.iterations)),
     )?;
     common::write_csv(
         &out.join("summary.csv"),

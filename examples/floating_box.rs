@@ -3,7 +3,7 @@
 //! is released half a spacing above its floating position) against an added-mass estimate.
 //!
 //! ```text
-//! cargo run --release --example floating_box -- [DENSITY_RATIO=0.5] [N_DEPTH=20] [T_END=3] [RELAXATION=1] [OUT_DIR]
+//! cargo run --release --example floating_box -- [DENSITY_RATIO=0.5] [N_DEPTH=20] [T_END=3] [RELAXATION=1] [OUT_DIR] [ITERATIONS=1]
 //! ```
 //! Measured (dev build, issue 6): the box does not oscillate about its equilibrium — after
 //! its first excursion (lowest point at t = 0.34 s at 20 over the depth, 0.37 s at 40, ratio
@@ -25,6 +25,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let t_end: f64 = common::arg(2, "T_END", 3.0)?;
     let relaxation: f64 = common::arg(3, "RELAXATION", 1.0)?;
     let out = common::out_dir(4, "out/floating_box")?;
+    let coupling_iterations: usize = common::arg(5, "ITERATIONS", 1)?;
     let (width, depth, size) = (0.6, 0.2, (0.2, 0.1));
     let dx = depth / n_depth as f64;
     // Released on the lattice with its draft rounded to whole spacings.
@@ -39,6 +40,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         t_end,
         free: true,
         relaxation,
+        coupling_iterations,
     };
     let run = floating_box(&case)?;
     let settled = |f: fn(&floe::coupling::cases::BoxSample) -> f64| {

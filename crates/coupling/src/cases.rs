@@ -1,7 +1,7 @@
 //! Validation cases of the coupling, shared by tests (and, later, examples and the
 //! validation study).
 
-use crate::{Observer, Result, Simulation, SimulationBuilder, StepReport};
+use crate::{CouplingIterations, Observer, Result, Simulation, SimulationBuilder, StepReport};
 use floe_elastic::{Constraint, RigidBody};
 use floe_isph::{ArtificialViscosity, ConjugateGradient, Fluid, FluidParams, Isph};
 use floe_kernel::{CubicSpline, Kernel, ParticleSet, Periodicity, Vector, lattice};
@@ -27,6 +27,8 @@ pub struct FloatingBox {
     pub free: bool,
     /// Interface-force relaxation ([`SimulationBuilder::force_relaxation`]; 1: none).
     pub relaxation: f64,
+    /// Most coupling iterations per step ([`CouplingIterations`]; 1: explicit coupling).
+    pub coupling_iterations: usize,
 }
 
 /// One sample of a [`FloatingBox`] run.
@@ -48,6 +50,9 @@ pub struct BoxSample {
     pub box_speed: f64,
     /// `|Σ F_solids + Σ F_fluid|` over `Σ |F|` of the pair sums, this step.
     pub newton_residual: f64,
+    /// Coupling iterations of the step and the last one's relative velocity residual
+    /// ([`StepReport::coupling_iterations`], [`StepReport::coupling_residual`]).
+    pub coupling: (usize, f64),
 }
 
 /// Result of [`floating_box`].
@@ -119,6 +124,7 @@ impl<K: Kernel<2>> Observer<K, 2> for Recorder {
                 .map(|v| v.norm())
                 .fold(0.0, f64::max),
             newton_residual: if scale > 0.0 { residual / scale } else { 0.0 },
+            coupling: (report.coupling_iterations, report.coupling_residual),
         });
         Ok(())
     }
@@ -259,6 +265,10 @@ pub fn floating_box(case: &FloatingBox) -> Result<FloatingBoxRun> {
         .wall(tank.walls)
         .structure(Box::new(body))
         .force_relaxation(case.relaxation)
+        .coupling_iterations(CouplingIterations {
+            max_iterations: case.coupling_iterations,
+            ..CouplingIterations::default()
+        })
         .build()?;
     let mut rec = Recorder {
         dx,
@@ -678,6 +688,8 @@ pub struct ElasticGate {
     pub t_end: f64,
     /// Interface-force relaxation ([`SimulationBuilder::force_relaxation`]).
     pub relaxation: f64,
+    /// Most coupling iterations per step ([`CouplingIterations`]; 1: explicit coupling).
+    pub coupling_iterations: usize,
 }
 
 /// One sample of an [`ElasticGate`] run: the displacement of the gate's free end (mean of
@@ -690,6 +702,8 @@ pub struct GateSample {
     pub dx: f64,
     /// Vertical displacement of the tip (m; positive: up).
     pub dy: f64,
+    /// Coupling iterations of the step ([`StepReport::coupling_iterations`]).
+    pub iterations: usize,
 }
 
 /// Result of [`elastic_gate`].
@@ -725,6 +739,7 @@ impl<K: Kernel<2>> Observer<K, 2> for GateRecorder {
             t: report.time,
             dx: d[0],
             dy: d[1],
+            iterations: report.coupling_iterations,
         });
         Ok(())
     }
@@ -802,6 +817,10 @@ pub fn elastic_gate(case: &ElasticGate) -> Result<ElasticGateRun> {
         .wall(ParticleSet::from_lattice(walls, dx, 1000.0).map_err(|_| bad("n_thick", dx))?)
         .structure(Box::new(body))
         .force_relaxation(case.relaxation)
+        .coupling_iterations(CouplingIterations {
+            max_iterations: case.coupling_iterations,
+            ..CouplingIterations::default()
+        })
         .build()?;
     let mut rec = GateRecorder {
         tip,

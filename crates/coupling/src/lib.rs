@@ -22,7 +22,7 @@ pub mod simulation;
 
 pub use error::{Error, Module, Result};
 pub use simulation::{
-    DtLimit, HeatState, Modules, Observer, Simulation, SimulationBuilder, SimulationState,
-    Snapshot, SolidState, StepReport, WallSet, WallState, interface_pressure_force,
-    interface_viscous_force,
+    CouplingIterations, DtLimit, HeatState, Modules, Observer, Simulation, SimulationBuilder,
+    SimulationState, Snapshot, SolidState, StepReport, WallSet, WallState,
+    interface_pressure_force, interface_viscous_force,
 };

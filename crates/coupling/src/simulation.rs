@@ -64,7 +64,13 @@ pub struct StepReport<const D: usize> {
     pub converted: usize,
     /// Their mass (kg; per unit depth in 2-D).
     pub converted_mass: f64,
-    /// Wall time of the structures' advance, all structures (s).
+    /// Coupling iterations taken ([`SimulationBuilder::coupling_iterations`]; 1 for the
+    /// explicit coupling).
+    pub coupling_iterations: usize,
+    /// The last coupling iteration's relative velocity residual
+    /// `rms(ṽ − v_b) / max(rms ṽ, |g| Δt)` (0 for the explicit coupling).
+    pub coupling_residual: f64,
+    /// Wall time of the structures' advance, all structures and iterations (s).
     pub structure_seconds: f64,
     /// Wall time of the whole coupled step (s); the fluid's and the heat's shares are in
     /// their reports.
@@ -265,6 +271,42 @@ pub struct Snapshot<const D: usize> {
 /// A thermal law and the initial specific enthalpy of each particle (J/kg).
 type ThermalInit = (Box<dyn ThermalMaterial>, Vec<f64>);
 
+/// Strong coupling of the fluid and the structures: each step is taken again from its start
+/// until the structures' end-of-step velocities `ṽ` agree with the boundary velocities `v_b`
+/// the fluid step was given (a Dirichlet–Neumann fixed point on the interface velocity).
+/// Iteration `k` hands the fluid `v_b⁽ᵏ⁾`, computes the interface forces, advances the
+/// structures from the step's start under them and updates
+/// `v_b⁽ᵏ⁺¹⁾ = v_b⁽ᵏ⁾ + ω_k r_k`, `r_k = ṽ⁽ᵏ⁾ − v_b⁽ᵏ⁾`, with Aitken's dynamic relaxation
+/// `ω_k = −ω_{k−1} r_{k−1}·(r_k − r_{k−1}) / |r_k − r_{k−1}|²` (Küttler & Wall 2008; `ω_0` given,
+/// `ω` kept in `(0, 1]`). The first iteration hands the fluid the velocities at the step's
+/// start, so one iteration is the explicit coupling. It stops when
+/// `rms r ≤ tolerance · max(rms ṽ, |g| Δt)` or after `max_iterations`.
+///
+/// An incompressible fluid loads a light structure with its added mass at once: the
+/// explicit coupling amplifies a velocity error by about the added-mass ratio `m_a / m_s`
+/// per step whatever `Δt` (Causin, Gerbeau & Nobile 2005), while the iteration converges for
+/// any ratio once `ω` has fallen below about `2 / (1 + m_a/m_s)`, which Aitken's estimate
+/// finds in two iterations for the dominant mode.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CouplingIterations {
+    /// Most iterations per step (default 1: the explicit coupling).
+    pub max_iterations: usize,
+    /// Relative velocity tolerance (default 1e-3).
+    pub tolerance: f64,
+    /// Relaxation of each step's first update, `ω_0 ∈ (0, 1]` (default 0.5).
+    pub initial_relaxation: f64,
+}
+
+impl Default for CouplingIterations {
+    fn default() -> Self {
+        Self {
+            max_iterations: 1,
+            tolerance: 1e-3,
+            initial_relaxation: 0.5,
+        }
+    }
+}
+
 /// Builds a [`Simulation`]: a fluid with its solver, then any number of wall sets and
 /// structures. [`modules`](Self::modules) tells what the scene switched on.
 pub struct SimulationBuilder<K: Kernel<D>, const D: usize> {
@@ -276,6 +318,7 @@ pub struct SimulationBuilder<K: Kernel<D>, const D: usize> {
     max_dt: f64,
     boundary_acceleration: bool,
     relaxation: f64,
+    coupling: CouplingIterations,
 }
 
 impl<K: Kernel<D>, const D: usize> SimulationBuilder<K, D> {
@@ -290,7 +333,15 @@ impl<K: Kernel<D>, const D: usize> SimulationBuilder<K, D> {
             max_dt: f64::INFINITY,
             boundary_acceleration: false,
             relaxation: 1.0,
+            coupling: CouplingIterations::default(),
         }
+    }
+
+    /// Strong coupling by iterations within each step ([`CouplingIterations`]); default one
+    /// iteration, the explicit coupling. Use it with `force_relaxation` 1.
+    pub fn coupling_iterations(mut self, iterations: CouplingIterations) -> Self {
+        self.coupling = iterations;
+        self
     }
 
     /// Relaxation `ω ∈ (0, 1]` of the interface forces handed to the structures:
@@ -444,6 +495,21 @@ impl<K: Kernel<D>, const D: usize> SimulationBuilder<K, D> {
                 rule: "must be in (0, 1]",
             });
         }
+        let c = self.coupling;
+        let bad = |name, value| Error::InvalidParameter {
+            name,
+            value,
+            rule: "coupling iterations: max_iterations >= 1, tolerance > 0, ω₀ in (0, 1]",
+        };
+        if c.max_iterations == 0 {
+            return Err(bad("coupling.max_iterations", 0.0));
+        }
+        if !(c.tolerance > 0.0 && c.tolerance.is_finite()) {
+            return Err(bad("coupling.tolerance", c.tolerance));
+        }
+        if !(c.initial_relaxation > 0.0 && c.initial_relaxation <= 1.0) {
+            return Err(bad("coupling.initial_relaxation", c.initial_relaxation));
+        }
         if self.max_dt.is_nan() || self.max_dt <= 0.0 {
             return Err(Error::InvalidParameter {
                 name: "max_dt",
@@ -573,6 +639,7 @@ impl<K: Kernel<D>, const D: usize> SimulationBuilder<K, D> {
             max_dt: self.max_dt,
             boundary_acceleration: self.boundary_acceleration,
             relaxation: self.relaxation,
+            coupling: self.coupling,
             time: 0.0,
             steps: 0,
             last_good: Snapshot::default(),
@@ -620,6 +687,7 @@ pub struct Simulation<K: Kernel<D>, const D: usize> {
     max_dt: f64,
     boundary_acceleration: bool,
     relaxation: f64,
+    coupling: CouplingIterations,
     time: f64,
     steps: u64,
     last_good: Snapshot<D>,
@@ -875,6 +943,122 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
 
     fn advance(&mut self, dt: f64, limit: DtLimit) -> Result<StepReport<D>> {
         let started = std::time::Instant::now();
+        let c = self.coupling;
+        let iterate = c.max_iterations > 1 && !self.solids.is_empty();
+        let start = iterate.then(|| self.state());
+        let scale_floor = self.isph.params().gravity.norm() * dt;
+        let mut guess: Option<Vec<Vec<Vector<D>>>> = None;
+        let mut previous: Option<(Vec<Vector<D>>, f64)> = None;
+        let (mut iterations, mut residual, mut structure_seconds) = (0, 0.0, 0.0);
+        let (fluid_report, on_solids, on_fluid, max_substeps) = loop {
+            iterations += 1;
+            let (report, on_solids, on_fluid, substeps, seconds) =
+                self.fluid_and_structures(dt, guess.as_deref())?;
+            structure_seconds += seconds;
+            let Some(start) = &start else {
+                break (report, on_solids, on_fluid, substeps);
+            };
+            // r = ṽ − v_b over all solid particles, in a fixed order.
+            let mut r = Vec::new();
+            let (mut r2, mut v2) = (0.0, 0.0);
+            for s in &self.solids {
+                for (v, vb) in s.body.velocities().iter().zip(&s.view.velocity) {
+                    r.push(v - vb);
+                    r2 += (v - vb).norm_squared();
+                    v2 += v.norm_squared();
+                }
+            }
+            let n = r.len().max(1) as f64;
+            residual = (r2 / n).sqrt() / (v2 / n).sqrt().max(scale_floor).max(f64::MIN_POSITIVE);
+            if residual <= c.tolerance || iterations >= c.max_iterations {
+                break (report, on_solids, on_fluid, substeps);
+            }
+            let omega = match &previous {
+                None => c.initial_relaxation,
+                Some((r_prev, omega_prev)) => {
+                    let (mut num, mut den) = (0.0, 0.0);
+                    for (rk, rp) in r.iter().zip(r_prev) {
+                        let d = rk - rp;
+                        num += rp.dot(&d);
+                        den += d.norm_squared();
+                    }
+                    let w = -omega_prev * num / den;
+                    if w.is_finite() && w > 0.0 {
+                        w.min(1.0)
+                    } else {
+                        c.initial_relaxation
+                    }
+                }
+            };
+            let mut k = 0;
+            let next: Vec<Vec<Vector<D>>> = self
+                .solids
+                .iter()
+                .map(|s| {
+                    s.view
+                        .velocity
+                        .iter()
+                        .map(|vb| {
+                            k += 1;
+                            vb + r[k - 1] * omega
+                        })
+                        .collect()
+                })
+                .collect();
+            guess = Some(next);
+            previous = Some((r, omega));
+            self.rewind(start)?;
+        };
+        let (step, time) = (self.steps, self.time);
+        // 5. Heat over the fluid and the thermal structures; 6. melted particles to the fluid.
+        let heat = self.conduct(dt).map_err(|source| Error::Heat {
+            step,
+            time,
+            module: Module::Heat,
+            source,
+        })?;
+        let (converted, converted_mass) = if heat.is_some() {
+            self.convert_melted()
+                .map_err(|(i, source)| Error::Structure {
+                    step,
+                    time,
+                    module: Module::Structure(i),
+                    source,
+                })?
+        } else {
+            (0, 0.0)
+        };
+        self.steps += 1;
+        self.time += dt;
+        Ok(StepReport {
+            step: self.steps,
+            time: self.time,
+            dt,
+            limit,
+            fluid: fluid_report,
+            max_substeps,
+            force_on_structures: on_solids,
+            force_on_fluid: on_fluid,
+            heat,
+            converted,
+            converted_mass,
+            coupling_iterations: iterations,
+            coupling_residual: residual,
+            structure_seconds,
+            step_seconds: started.elapsed().as_secs_f64(),
+        })
+    }
+
+    /// Steps 0–4 of a coupled step: wall motions, the solids as boundaries (with the
+    /// boundary velocities `guess` in place of their current ones, if given), the fluid step,
+    /// the interface forces and the structures' advance. Returns the fluid's report, the
+    /// force totals on the solids and on the fluid, the most sub-steps and the structures'
+    /// wall time.
+    fn fluid_and_structures(
+        &mut self,
+        dt: f64,
+        guess: Option<&[Vec<Vector<D>>]>,
+    ) -> Result<(floe_isph::StepReport, Vector<D>, Vector<D>, usize, f64)> {
         let (step, time) = (self.steps, self.time);
         let rho0 = self.isph.params().rest_density;
         // 0. Prescribed wall motions to t + dt.
@@ -893,6 +1077,11 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
             s.view.density.resize(b.len(), rho0);
             s.pressure.resize(b.len(), 0.0);
             s.acceleration.resize(b.len(), Vector::zeros());
+        }
+        if let Some(g) = guess {
+            for (s, v) in self.solids.iter_mut().zip(g) {
+                s.view.velocity.copy_from_slice(v);
+            }
         }
         // 2. The fluid step.
         let with_accel = step > 0 && self.boundary_acceleration;
@@ -961,41 +1150,13 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
             }
         }
         let structure_seconds = structures_started.elapsed().as_secs_f64();
-        // 5. Heat over the fluid and the thermal structures; 6. melted particles to the fluid.
-        let heat = self.conduct(dt).map_err(|source| Error::Heat {
-            step,
-            time,
-            module: Module::Heat,
-            source,
-        })?;
-        let (converted, converted_mass) = if heat.is_some() {
-            self.convert_melted()
-                .map_err(|(i, source)| Error::Structure {
-                    step,
-                    time,
-                    module: Module::Structure(i),
-                    source,
-                })?
-        } else {
-            (0, 0.0)
-        };
-        self.steps += 1;
-        self.time += dt;
-        Ok(StepReport {
-            step: self.steps,
-            time: self.time,
-            dt,
-            limit,
-            fluid: fluid_report,
+        Ok((
+            fluid_report,
+            on_solids,
+            on_fluid,
             max_substeps,
-            force_on_structures: on_solids,
-            force_on_fluid: on_fluid,
-            heat,
-            converted,
-            converted_mass,
             structure_seconds,
-            step_seconds: started.elapsed().as_secs_f64(),
-        })
+        ))
     }
 
     /// Heat conduction over `dt` across the fluid and the thermal structures (walls and the

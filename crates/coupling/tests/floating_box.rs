@@ -19,6 +19,7 @@ fn run(ratio: f64, initial_draft: f64) -> FloatingBoxRun {
         t_end: 3.0,
         free: true,
         relaxation: 1.0,
+        coupling_iterations: 1,
     })
     .unwrap()
 }

@@ -197,6 +197,27 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
             k += usize::from(kept);
             kept
         });
+        self.rewind(state)?;
+        if let (Some(th), Some(saved)) = (&mut self.thermal, &state.heat) {
+            th.fluid_enthalpy.clone_from(&saved.fluid_enthalpy);
+            th.converted = saved.converted;
+            th.converted_mass = saved.converted_mass;
+            // The solver's own total starts at zero: 0 + m is m, bit for bit.
+            th.solver.record_converted_mass(saved.converted_mass);
+        }
+        self.steps = state.steps;
+        self.time = state.time;
+        self.halted = None;
+        Ok(())
+    }
+
+    /// Puts the fluid, the walls and the structures back into `state` (their positions,
+    /// velocities, pressures, forces and the solvers' own state), leaving heat, the step
+    /// count and the time alone: the part of [`restore`](Self::restore) that a coupling
+    /// iteration needs to take the same step again from its start
+    /// ([`SimulationBuilder::coupling_iterations`](crate::SimulationBuilder::coupling_iterations)).
+    /// `state` must have the simulation's particles (taken earlier in the same step).
+    pub(super) fn rewind(&mut self, state: &SimulationState<D>) -> Result<()> {
         for (i, (solid, saved)) in self.solids.iter_mut().zip(&state.structures).enumerate() {
             restore_solid(solid, saved).map_err(|source| Error::Structure {
                 step: state.steps,
@@ -213,21 +234,11 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
                 m.acceleration.clone_from(a);
             }
         }
-        if let (Some(th), Some(saved)) = (&mut self.thermal, &state.heat) {
-            th.fluid_enthalpy.clone_from(&saved.fluid_enthalpy);
-            th.converted = saved.converted;
-            th.converted_mass = saved.converted_mass;
-            // The solver's own total starts at zero: 0 + m is m, bit for bit.
-            th.solver.record_converted_mass(saved.converted_mass);
-        }
         self.isph.restore(&state.isph);
         self.fluid.particles.clone_from(&state.fluid);
         self.fluid.pressure.clone_from(&state.pressure);
         self.fluid.free_surface.clone_from(&state.free_surface);
         self.fluid_force.clone_from(&state.fluid_force);
-        self.steps = state.steps;
-        self.time = state.time;
-        self.halted = None;
         Ok(())
     }
 
