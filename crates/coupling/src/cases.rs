@@ -44,6 +44,9 @@ pub struct BoxSample {
     pub bottom: f64,
     /// Vertical interface force on the box over its weight.
     pub force_over_weight: f64,
+    /// Vertical contact force of the walls on the box over its weight
+    /// ([`StepReport::contact_on_structures`]).
+    pub contact_over_weight: f64,
     /// Largest fluid speed (m/s).
     pub max_speed: f64,
     /// Largest speed of a box particle (m/s).
@@ -112,6 +115,7 @@ impl<K: Kernel<2>> Observer<K, 2> for Recorder {
             draft: level - bottom,
             bottom,
             force_over_weight: report.force_on_structures[1] / self.weight,
+            contact_over_weight: report.contact_on_structures[1] / self.weight,
             max_speed: fluid
                 .particles
                 .velocity
@@ -302,6 +306,8 @@ pub struct HydrostaticPlate {
     pub t_end: f64,
     /// Interface-force relaxation ([`SimulationBuilder::force_relaxation`]; 1: none).
     pub relaxation: f64,
+    /// Most coupling iterations per step ([`CouplingIterations`]; 1: explicit coupling).
+    pub coupling_iterations: usize,
 }
 
 /// Span, thickness, water depth and clamp length (m) of [`HydrostaticPlate`].
@@ -439,6 +445,10 @@ pub fn hydrostatic_plate(case: &HydrostaticPlate) -> Result<HydrostaticPlateRun>
         .wall(tank.walls)
         .structure(Box::new(body))
         .force_relaxation(case.relaxation)
+        .coupling_iterations(CouplingIterations {
+            max_iterations: case.coupling_iterations,
+            ..CouplingIterations::default()
+        })
         .build()?;
     let mut rec = PlateRecorder {
         mid,

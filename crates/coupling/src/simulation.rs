@@ -7,7 +7,10 @@ use floe_heat::{Heat, ThermalMaterial, ThermalSet};
 use floe_isph::{Boundary, Fluid, Isph};
 use floe_kernel::{CellGrid, Kernel, NeighbourList, Pairs, ParticleSet, Periodicity, Vector};
 
+mod contact;
 mod state;
+
+pub use contact::{CONTACT_OMEGA_DT, wall_contact_force};
 pub use state::{HeatState, SimulationState, SolidState, WallState};
 
 /// Read access to the whole state after each step: probes, output, checkpoints (the
@@ -64,6 +67,9 @@ pub struct StepReport<const D: usize> {
     pub converted: usize,
     /// Their mass (kg; per unit depth in 2-D).
     pub converted_mass: f64,
+    /// Total contact force of the walls on the structures ([`wall_contact_force`]; N, per
+    /// unit depth in 2-D); zero while no structure touches a wall.
+    pub contact_on_structures: Vector<D>,
     /// Coupling iterations taken ([`SimulationBuilder::coupling_iterations`]; 1 for the
     /// explicit coupling).
     pub coupling_iterations: usize,
@@ -222,6 +228,11 @@ struct Solid<const D: usize> {
     to_fluid: NeighbourList,
     /// Fluid particles → this solid's neighbours.
     from_fluid: NeighbourList,
+    /// Contact forces from the walls ([`wall_contact_force`]), handed to the body with the
+    /// interface forces.
+    contact: Vec<Vector<D>>,
+    /// Solid particles → one wall set's neighbours (reused over the wall sets).
+    to_wall: NeighbourList,
     /// The body's thermal state, if it conducts heat.
     thermal: Option<SolidThermal>,
 }
@@ -584,6 +595,8 @@ impl<K: Kernel<D>, const D: usize> SimulationBuilder<K, D> {
                 grid: grid(0)?,
                 to_fluid: NeighbourList::new(),
                 from_fluid: NeighbourList::new(),
+                contact: Vec::new(),
+                to_wall: NeighbourList::new(),
                 thermal: thermal.map(|(material, enthalpy)| SolidThermal {
                     material,
                     enthalpy,
@@ -601,8 +614,12 @@ impl<K: Kernel<D>, const D: usize> SimulationBuilder<K, D> {
                 converted: 0,
                 converted_mass: 0.0,
             });
+        let wall_grids = (0..self.walls.len())
+            .map(|_| grid(0))
+            .collect::<Result<Vec<_>>>()?;
         Ok(Simulation {
             fluid_grid: grid(0)?,
+            wall_grids,
             isph: self.isph,
             fluid: self.fluid,
             walls: self
@@ -649,6 +666,16 @@ impl<K: Kernel<D>, const D: usize> SimulationBuilder<K, D> {
     }
 }
 
+/// What steps 0–4 of a coupled step produced ([`Simulation::fluid_and_structures`]).
+struct Exchange<const D: usize> {
+    fluid: floe_isph::StepReport,
+    on_solids: Vector<D>,
+    on_fluid: Vector<D>,
+    contact: Vector<D>,
+    max_substeps: usize,
+    structure_seconds: f64,
+}
+
 /// A fluid (with its [`Isph`] solver), wall sets (fixed or moving) and any number of
 /// structures advanced together, one coupled step at a time (`DESIGN.md`, "One coupled
 /// step", PHYSICS.md §5):
@@ -682,6 +709,8 @@ pub struct Simulation<K: Kernel<D>, const D: usize> {
     solids: Vec<Solid<D>>,
     thermal: Option<Thermal<K, D>>,
     fluid_grid: CellGrid<D>,
+    /// One grid per wall set for the structures' contact with it.
+    wall_grids: Vec<CellGrid<D>>,
     /// Per fluid particle, the sum of the interface forces the solids exert on it.
     fluid_force: Vec<Vector<D>>,
     max_dt: f64,
@@ -950,13 +979,12 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
         let mut guess: Option<Vec<Vec<Vector<D>>>> = None;
         let mut previous: Option<(Vec<Vector<D>>, f64)> = None;
         let (mut iterations, mut residual, mut structure_seconds) = (0, 0.0, 0.0);
-        let (fluid_report, on_solids, on_fluid, max_substeps) = loop {
+        let exchange = loop {
             iterations += 1;
-            let (report, on_solids, on_fluid, substeps, seconds) =
-                self.fluid_and_structures(dt, guess.as_deref())?;
-            structure_seconds += seconds;
+            let exchange = self.fluid_and_structures(dt, guess.as_deref())?;
+            structure_seconds += exchange.structure_seconds;
             let Some(start) = &start else {
-                break (report, on_solids, on_fluid, substeps);
+                break exchange;
             };
             // r = ṽ − v_b over all solid particles, in a fixed order.
             let mut r = Vec::new();
@@ -971,7 +999,7 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
             let n = r.len().max(1) as f64;
             residual = (r2 / n).sqrt() / (v2 / n).sqrt().max(scale_floor).max(f64::MIN_POSITIVE);
             if residual <= c.tolerance || iterations >= c.max_iterations {
-                break (report, on_solids, on_fluid, substeps);
+                break exchange;
             }
             let omega = match &previous {
                 None => c.initial_relaxation,
@@ -1035,10 +1063,11 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
             time: self.time,
             dt,
             limit,
-            fluid: fluid_report,
-            max_substeps,
-            force_on_structures: on_solids,
-            force_on_fluid: on_fluid,
+            fluid: exchange.fluid,
+            max_substeps: exchange.max_substeps,
+            force_on_structures: exchange.on_solids,
+            force_on_fluid: exchange.on_fluid,
+            contact_on_structures: exchange.contact,
             heat,
             converted,
             converted_mass,
@@ -1051,14 +1080,12 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
 
     /// Steps 0–4 of a coupled step: wall motions, the solids as boundaries (with the
     /// boundary velocities `guess` in place of their current ones, if given), the fluid step,
-    /// the interface forces and the structures' advance. Returns the fluid's report, the
-    /// force totals on the solids and on the fluid, the most sub-steps and the structures'
-    /// wall time.
+    /// the interface and wall-contact forces and the structures' advance.
     fn fluid_and_structures(
         &mut self,
         dt: f64,
         guess: Option<&[Vec<Vector<D>>]>,
-    ) -> Result<(floe_isph::StepReport, Vector<D>, Vector<D>, usize, f64)> {
+    ) -> Result<Exchange<D>> {
         let (step, time) = (self.steps, self.time);
         let rho0 = self.isph.params().rest_density;
         // 0. Prescribed wall motions to t + dt.
@@ -1118,6 +1145,12 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
             module: Module::Interface,
             source,
         })?;
+        let contact = self.wall_contacts(dt).map_err(|source| Error::Interface {
+            step,
+            time,
+            module: Module::Interface,
+            source,
+        })?;
         // 4. Structures advance over dt in their own sub-steps.
         let structures_started = std::time::Instant::now();
         let mut max_substeps = 0;
@@ -1130,7 +1163,15 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
             } else {
                 s.applied.clone_from_slice_resized(&s.force);
             }
-            s.body.external_forces_mut().copy_from_slice(&s.applied);
+            for ((e, a), c) in s
+                .body
+                .external_forces_mut()
+                .iter_mut()
+                .zip(&s.applied)
+                .zip(&s.contact)
+            {
+                *e = a + c;
+            }
             s.previous_velocity
                 .clone_from_slice_resized(s.body.velocities());
             let n = s.body.advance(dt).map_err(|source| Error::Structure {
@@ -1149,14 +1190,14 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
                 *a = (v - v0) / dt;
             }
         }
-        let structure_seconds = structures_started.elapsed().as_secs_f64();
-        Ok((
-            fluid_report,
+        Ok(Exchange {
+            fluid: fluid_report,
             on_solids,
             on_fluid,
+            contact,
             max_substeps,
-            structure_seconds,
-        ))
+            structure_seconds: structures_started.elapsed().as_secs_f64(),
+        })
     }
 
     /// Heat conduction over `dt` across the fluid and the thermal structures (walls and the

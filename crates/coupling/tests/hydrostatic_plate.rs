@@ -23,6 +23,7 @@ fn hydrostatic_plate_mid_span_deflection_matches_plate_theory_within_5_percent()
         n_thick: 3,
         t_end: 0.5,
         relaxation: 0.2,
+        coupling_iterations: 1,
     })
     .unwrap();
     let mean = run.mean_deflection(0.25, 0.5);
