@@ -300,7 +300,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "case,resolution,setting,measure,value,reference,particles,substeps,wall_s",
         rows.iter().map(|r| {
             format!(
-                "{},{},{},{},{:.6e},{:.6e},{},{},{:.3}",
+                "\"{}\",\"{}\",\"{}\",\"{}\",{:.6e},{:.6e},{},{},{:.3}",
                 r.case,
                 r.resolution,
                 r.setting,

@@ -274,7 +274,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "case,resolution,measure,error,fluid_particles,steps,wall_s",
         rows.iter().map(|r| {
             format!(
-                "{},{},{},{:.6e},{},{},{:.3}",
+                "\"{}\",\"{}\",\"{}\",{:.6e},{},{},{:.3}",
                 r.case,
                 r.resolution,
                 r.measure,
