@@ -426,8 +426,9 @@ fn draw(area: &DrawingArea<Canvas<'_>, Shift>, panel: &Panel) -> Result<(), Stri
         .map_err(err)
 }
 
-/// The corner of the panel for the legend: the one with the fewest points in the 40% × 40%
-/// of the chart next to it (upper right on a tie).
+/// The corner of the panel for the legend: the one with the least drawn in the 40% × 40%
+/// of the chart next to it (upper right on a tie), counting a point 4 and each of the 7 samples
+/// inside each line segment between points 1.
 fn legend_corner(panel: &Panel, x: &Axis, y: &Axis) -> SeriesLabelPosition {
     let corners = [
         (SeriesLabelPosition::UpperRight, true, true),
@@ -435,13 +436,32 @@ fn legend_corner(panel: &Panel, x: &Axis, y: &Axis) -> SeriesLabelPosition {
         (SeriesLabelPosition::LowerRight, true, false),
         (SeriesLabelPosition::LowerLeft, false, false),
     ];
+    let mut marks = Vec::new();
+    for s in &panel.series {
+        let drawn: Vec<(f64, f64)> = s
+            .points
+            .iter()
+            .filter(|p| drawable(p.0, panel.log_x) && drawable(p.1, panel.log_y))
+            .map(|p| (x.fraction(p.0), y.fraction(p.1)))
+            .collect();
+        marks.extend(drawn.iter().map(|&p| (p, 4)));
+        for w in drawn.windows(2) {
+            let along = |t: f64| {
+                (
+                    w[0].0 + t * (w[1].0 - w[0].0),
+                    w[0].1 + t * (w[1].1 - w[0].1),
+                )
+            };
+            marks.extend((1..8).map(|k| (along(f64::from(k) / 8.0), 1)));
+        }
+    }
     let near = |f: f64, high: bool| if high { f > 0.6 } else { f < 0.4 };
-    let count = |right: bool, upper: bool| {
-        let points = panel.series.iter().flat_map(|s| &s.points);
-        let drawn = points.filter(|p| drawable(p.0, panel.log_x) && drawable(p.1, panel.log_y));
-        drawn
-            .filter(|p| near(x.fraction(p.0), right) && near(y.fraction(p.1), upper))
-            .count()
+    let count = |right: bool, upper: bool| -> usize {
+        marks
+            .iter()
+            .filter(|((fx, fy), _)| near(*fx, right) && near(*fy, upper))
+            .map(|(_, weight)| weight)
+            .sum()
     };
     let best = corners
         .into_iter()
