@@ -548,32 +548,60 @@ impl Case {
         }
     }
 
-    /// The resolution for target `k` of [`TARGETS`]: a number in the runs' unit where there
-    /// is one, and how it was found.
-    fn need(&self, k: usize) -> (Option<f64>, String) {
+    /// The wall time of a run at resolution `n` on the power law `w ∝ n^q` through the
+    /// measured runs at `lo` and `hi`; `None` where either wall time is not positive.
+    fn wall_at(&self, n: f64, lo: f64, hi: f64) -> Option<f64> {
+        let wall = |m: f64| self.runs.iter().find(|r| r.n == m).map(|r| r.wall_s);
+        let (w_lo, w_hi) = (wall(lo)?, wall(hi)?);
+        (w_lo > 0.0 && w_hi > 0.0)
+            .then(|| w_lo * (n / lo).powf((w_hi / w_lo).ln() / (hi / lo).ln()))
+    }
+
+    /// The resolution for target `k` of [`TARGETS`]: a number in the runs' unit and the
+    /// wall time of a run there (measured, or on the power law of the wall times of the same
+    /// two runs as the estimate) where there are such, and how they were found.
+    fn need(&self, k: usize) -> (Option<f64>, Option<f64>, String) {
         let unit = &self.first().unit;
         let show = |n: f64| unit.show(n);
+        let about = |w: Option<f64>| {
+            w.map(|w| format!(", ≈ {} s", seconds(w)))
+                .unwrap_or_default()
+        };
         if let (Some(caveat), false) = (
             self.first().caveat,
             matches!(self.needs[k], Need::Measured { .. }),
         ) {
-            return (None, format!("not estimated: {caveat}"));
+            return (None, None, format!("not estimated: {caveat}"));
         }
         match self.needs[k] {
-            Need::Measured { coarsest } => (
-                Some(coarsest),
-                format!("met at every measured resolution (from {})", show(coarsest)),
-            ),
-            Need::Bracketed { lo, hi, n: Some(n) } => (
-                Some(n),
-                format!(
-                    "{}: interpolated between {} and {}",
-                    show(n),
-                    show(lo),
-                    show(hi)
-                ),
-            ),
+            Need::Measured { coarsest } => {
+                let wall = self.first().wall_s;
+                (
+                    Some(coarsest),
+                    Some(wall),
+                    format!(
+                        "met at every measured resolution (from {}, {} s)",
+                        show(coarsest),
+                        seconds(wall)
+                    ),
+                )
+            }
+            Need::Bracketed { lo, hi, n: Some(n) } => {
+                let wall = self.wall_at(n, lo, hi);
+                (
+                    Some(n),
+                    wall,
+                    format!(
+                        "{}: interpolated between {} and {}{}",
+                        show(n),
+                        show(lo),
+                        show(hi),
+                        about(wall)
+                    ),
+                )
+            }
             Need::Bracketed { lo, hi, n: None } => (
+                None,
                 None,
                 format!(
                     "between {} and {} (the error changes sign there)",
@@ -588,15 +616,20 @@ impl Case {
                     } => "; the error did not fall at every step, so this is a rough guide",
                     _ => "",
                 };
+                let last = self.runs.len() - 1;
+                let wall = self.wall_at(n, self.runs[last - 1].n, self.runs[last].n);
                 (
                     Some(n),
+                    wall,
                     format!(
-                        "{}: extrapolated, {factor:.1}× the finest measured resolution{rough}",
-                        show(n)
+                        "{}: extrapolated, {factor:.1}× the finest measured resolution{}{rough}",
+                        show(n),
+                        about(wall)
                     ),
                 )
             }
             Need::NotReached { met_at: Some(m) } => (
+                None,
                 None,
                 format!(
                     "not reached: met at {} but the error grows with resolution",
@@ -605,9 +638,11 @@ impl Case {
             ),
             Need::NotReached { met_at: None } => (
                 None,
+                None,
                 "not reached: the error does not fall with resolution".into(),
             ),
             Need::Unknown => (
+                None,
                 None,
                 match self.trend {
                     Trend::ChangesSign => "not estimated: the error changes sign".into(),
@@ -670,8 +705,8 @@ fn maybe(x: Option<f64>) -> String {
 fn csv_rows(cases: &[Case]) -> Vec<String> {
     let mut rows = Vec::new();
     for case in cases {
-        let (n5, how5) = case.need(0);
-        let (n1, how1) = case.need(1);
+        let (n5, wall5, how5) = case.need(0);
+        let (n1, wall1, how1) = case.need(1);
         for (i, run) in case.runs.iter().enumerate() {
             // The order of a pair whose errors have one sign (a power law needs that).
             let same_sign = i > 0 && case.runs[i - 1].error * run.error > 0.0;
@@ -701,8 +736,10 @@ fn csv_rows(cases: &[Case]) -> Vec<String> {
                 order.map(|p| format!("{p:.3}")).unwrap_or_default(),
                 quote(&case.trend_text()),
                 maybe(n5),
+                maybe(wall5),
                 quote(&how5),
                 maybe(n1),
+                maybe(wall1),
                 quote(&how1),
                 quote(&run.note),
             ];
@@ -729,7 +766,9 @@ fn percent(e: f64) -> String {
 
 /// A wall time in seconds, for a reader.
 fn seconds(s: f64) -> String {
-    if s >= 10.0 {
+    if s >= 1e4 {
+        format!("{s:.1e}")
+    } else if s >= 10.0 {
         format!("{s:.0}")
     } else if s >= 0.1 {
         format!("{s:.1}")
@@ -756,11 +795,13 @@ fn markdown(cases: &[Case], skipped: &[String]) -> String {
          within a case). \"Order\" is the observed order of the finest refinement, `p = \
          ln(e₁/e₂)/ln(n₂/n₁)`; the resolution for 5% and 1% follows that power law \
          (`examples/common/convergence.rs`) and says whether it was measured, interpolated or \
-         extrapolated. All numbers: [summary.csv](summary.csv) (one line per case × \
+         extrapolated; the wall time given with an estimate follows the power law of the wall \
+         times of the same two runs (a guide to the cost, no more: the runs' machine load \
+         varied). All numbers: [summary.csv](summary.csv) (one line per case × \
          resolution: study, case, variant, measure, resolution as written, `n` in `n_unit` \
          (particles across the case's length, or 1/Δx), signed error, wall_s, particles, the \
-         order from the next coarser run, the case's trend, `n_for_5pct`/`how_5pct` and \
-         `n_for_1pct`/`how_1pct` in `n_unit`, the run's note); plot: \
+         order from the next coarser run, the case's trend, for 5% and 1% the resolution in \
+         `n_unit`, the wall time of a run there and how both were found, the run's note); plot: \
          [summary.png](summary.png).\n"
     );
     md.push_str(
@@ -784,8 +825,8 @@ fn markdown(cases: &[Case], skipped: &[String]) -> String {
             errors.join(" → "),
             walls.join(", "),
             cell(&case.trend_text()),
-            cell(&case.need(0).1),
-            cell(&case.need(1).1)
+            cell(&case.need(0).2),
+            cell(&case.need(1).2)
         );
     }
     md.push_str(
@@ -973,7 +1014,8 @@ fn run() -> Result<(), Error> {
     common::write_csv(
         &dir.join("summary.csv"),
         "study,case,variant,measure,resolution,n,n_unit,error,wall_s,particles,\
-         order_from_coarser,trend,n_for_5pct,how_5pct,n_for_1pct,how_1pct,note",
+         order_from_coarser,trend,n_for_5pct,wall_s_for_5pct,how_5pct,n_for_1pct,\
+         wall_s_for_1pct,how_1pct,note",
         csv_rows(&cases),
     )
     .map_err(Error::Write)?;
