@@ -4,7 +4,7 @@
 //! (−7.06·10⁻⁵ m).
 //!
 //! ```text
-//! cargo run --release --example hydrostatic_plate -- [N_THICK=3,4,6] [RELAXATION=0.2] [T_END=0.5] [OUT_DIR]
+//! cargo run --release --example hydrostatic_plate -- [N_THICK=3,4,6] [RELAXATION=0.2] [T_END=0.5] [OUT_DIR] [ITERATIONS=1]
 //! ```
 //! `N_THICK` is a comma-separated list of particles through the plate. Writes
 //! `deflection_<n>.csv` (t, mid-span deflection, interface force over the column's weight,
@@ -21,6 +21,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let relaxation: f64 = common::arg(1, "RELAXATION", 0.2)?;
     let t_end: f64 = common::arg(2, "T_END", 0.5)?;
     let out = common::out_dir(3, "out/hydrostatic_plate")?;
+    let coupling_iterations: usize = common::arg(4, "ITERATIONS", 1)?;
     let theory = HydrostaticPlate::theory();
     let mut summary = Vec::new();
     for n in list.split(',') {
@@ -29,6 +30,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             n_thick,
             t_end,
             relaxation,
+            coupling_iterations,
         })?;
         let mean = run.mean_deflection(0.25, 0.5);
         let error = mean / theory - 1.0;
