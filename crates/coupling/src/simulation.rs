@@ -297,7 +297,11 @@ type ThermalInit = (Box<dyn ThermalMaterial>, Vec<f64>);
 /// explicit coupling amplifies a velocity error by about the added-mass ratio `m_a / m_s`
 /// per step whatever `Δt` (Causin, Gerbeau & Nobile 2005), while the iteration converges for
 /// any ratio once `ω` has fallen below about `2 / (1 + m_a/m_s)`, which Aitken's estimate
-/// finds in two iterations for the dominant mode.
+/// finds in two iterations for the dominant mode. Measured (`docs/ARCHITECTURE.md`): a
+/// floating box of density 0.2 that the explicit coupling blows up floats in 3 iterations
+/// per step, the elastic gate runs without relaxation in 10; the stiff plate under a 2 m
+/// column (hydrostatic plate, E = 67.5 GPa) does not converge, so keep
+/// [`SimulationBuilder::force_relaxation`] for such bodies.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CouplingIterations {
     /// Most iterations per step (default 1: the explicit coupling).
