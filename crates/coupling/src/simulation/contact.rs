@@ -31,11 +31,12 @@ pub const CONTACT_OMEGA_DT: f64 = 0.7;
 /// use floe_kernel::Vector;
 /// let (mu, d0, omega) = (1.0, 0.01, 100.0);
 /// // Half a millimetre deep, at rest: the spring alone, μ ω² δ along n.
-/// let f = wall_contact_force(&Vector::<2>::new(0.0, 0.0095), 0.0095, d0, &Vector::zeros(), mu, omega);
+/// let (r_aw, rest) = (Vector::<2>::new(0.0, 0.0095), Vector::<2>::zeros());
+/// let f = wall_contact_force(&r_aw, 0.0095, d0, &rest, mu, omega);
 /// assert!((f[1] - mu * omega * omega * 0.0005).abs() < 1e-9 && f[0] == 0.0);
 /// // Separating fast: no pull.
 /// let away = Vector::<2>::new(0.0, 10.0);
-/// assert_eq!(wall_contact_force(&Vector::<2>::new(0.0, 0.0095), 0.0095, d0, &away, mu, omega), Vector::zeros());
+/// assert_eq!(wall_contact_force(&r_aw, 0.0095, d0, &away, mu, omega), rest);
 /// ```
 pub fn wall_contact_force<const D: usize>(
     r_aw: &Vector<D>,
