@@ -25,7 +25,7 @@
 
 use clap::Parser;
 use floe::coupling::{Observer, StepReport};
-use floe::heat::analytic::erfc;
+use floe::heat::analytic::{bisect_decreasing, erfc};
 use floe::kernel::Vector;
 use floe::scenario::analysis::{
     gauge_records, piston_height_ratio, stokes_wavenumber, wave_height_and_length, wavenumber,
@@ -651,16 +651,7 @@ fn conduction_melt_depth(t: f64, t_water: f64, t_ice: f64) -> f64 {
             - ice * (-nu * nu * l * l).exp() / erfc(nu * l)
             - l * PI.sqrt()
     };
-    let (mut lo, mut hi) = (0.0, 1.0);
-    for _ in 0..100 {
-        let mid = 0.5 * (lo + hi);
-        if f(mid) > 0.0 {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    2.0 * 0.5 * (lo + hi) * (alpha_w * t).sqrt()
+    2.0 * bisect_decreasing(f, 0.0, 1.0) * (alpha_w * t).sqrt()
 }
 
 /// The still-water conduction reference of melted mass (kg/m) at `t`: the planar melt depth
@@ -1091,25 +1082,13 @@ fn melt_section(w: &mut String, runs: &[RunResult]) -> Result<(), Failure> {
             continue;
         }
         writeln!(w, "{}:\n", r.label())?;
-        writeln!(
-            w,
-            "| {} |",
-            r.pictures
-                .iter()
-                .map(|(t, _)| format!("t = {t:.0} s"))
-                .collect::<Vec<_>>()
-                .join(" | ")
-        )?;
+        let row = |cell: &dyn Fn(f64, &str) -> String| {
+            let cells: Vec<String> = r.pictures.iter().map(|(t, f)| cell(*t, f)).collect();
+            format!("| {} |", cells.join(" | "))
+        };
+        writeln!(w, "{}", row(&|t, _| format!("t = {t:.0} s")))?;
         writeln!(w, "|{}", "---|".repeat(r.pictures.len()))?;
-        writeln!(
-            w,
-            "| {} |\n",
-            r.pictures
-                .iter()
-                .map(|(t, f)| format!("![t = {t:.0} s]({f})"))
-                .collect::<Vec<_>>()
-                .join(" | ")
-        )?;
+        writeln!(w, "{}\n", row(&|t, f| format!("![t = {t:.0} s]({f})")))?;
     }
     Ok(())
 }

@@ -149,10 +149,21 @@ pub fn neumann_lambda(stefan_l: f64, stefan_s: f64, nu: f64) -> f64 {
             - stefan_s / (nu * (nu * nu * l * l).exp() * erfc(nu * l))
             - l * PI.sqrt()
     };
-    let (mut lo, mut hi) = (1e-12, 1.0);
+    let mut hi = 1.0;
     while f(hi) > 0.0 {
         hi *= 2.0;
     }
+    bisect_decreasing(f, 1e-12, hi)
+}
+
+/// The root of `f` in `[lo, hi]` by bisection to round-off (200 halvings at most, stopping at
+/// `hi − lo ≤ 1e-15 hi`), for `f` decreasing through zero there (`f(lo) > 0 ≥ f(hi)`).
+///
+/// ```
+/// let r = floe_heat::analytic::bisect_decreasing(|x| 2.0 - x * x, 0.0, 2.0);
+/// assert!((r - 2f64.sqrt()).abs() < 1e-14);
+/// ```
+pub fn bisect_decreasing(f: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
     for _ in 0..200 {
         let mid = 0.5 * (lo + hi);
         if f(mid) > 0.0 {
