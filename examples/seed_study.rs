@@ -663,18 +663,54 @@ fn conduction_melt_mass(scene: &Scene, t: f64) -> Option<f64> {
     Some(p.density * depth * (p.length + 2.0 * draft))
 }
 
-/// Plate motion over a run: final drift (m), heave and pitch (degrees) standard deviations
-/// over the last 30 s, and the largest bending (m) over the run.
-fn plate_motion(r: &RunResult) -> Option<(f64, f64, f64, f64)> {
+/// Plate motion over a run: final drift (m), mean heave (m), heave and pitch (degrees)
+/// standard deviations over the last 30 s, and the largest bending (m) over the run.
+fn plate_motion(r: &RunResult) -> Option<PlateMotion> {
     let last = r.track.last()?;
     let tail: Vec<&[f64; 5]> = r.track.iter().filter(|p| p[0] >= last[0] - 30.0).collect();
+    let n = tail.len() as f64;
+    let mean = |k: usize| tail.iter().map(|p| p[k]).sum::<f64>() / n;
     let std = |k: usize| {
-        let n = tail.len() as f64;
-        let m = tail.iter().map(|p| p[k]).sum::<f64>() / n;
+        let m = mean(k);
         (tail.iter().map(|p| (p[k] - m).powi(2)).sum::<f64>() / n).sqrt()
     };
-    let bend = r.track.iter().map(|p| p[4]).fold(0.0, f64::max);
-    Some((last[1], std(2), std(3), bend))
+    Some(PlateMotion {
+        drift: last[1],
+        level: mean(2),
+        heave: std(2),
+        pitch: std(3),
+        bend: r.track.iter().map(|p| p[4]).fold(0.0, f64::max),
+    })
+}
+
+/// What [`plate_motion`] measures.
+struct PlateMotion {
+    drift: f64,
+    level: f64,
+    heave: f64,
+    pitch: f64,
+    bend: f64,
+}
+
+impl PlateMotion {
+    /// Afloat, submerged (its mean level over the last 30 s sunk by more than the freeboard
+    /// `H (1 − ρ_i/ρ_w)`), or out of the tank.
+    fn state(&self, scene: &Scene) -> String {
+        let Some(p) = scene.plate.first() else {
+            return String::new();
+        };
+        let freeboard = p.thickness * (1.0 - p.density / scene.water.density);
+        if self.level.abs() > scene.tank.height {
+            "left the tank".into()
+        } else if self.level < -freeboard {
+            format!(
+                "submerged (top {:.0} cm under)",
+                100.0 * (-self.level - freeboard)
+            )
+        } else {
+            "afloat".into()
+        }
+    }
 }
 
 /// Formats an optional number, `—` for none.
@@ -691,7 +727,7 @@ drift_m,heave_std_m,pitch_std_deg,max_bend_m,failure";
     let rows = runs.iter().map(|r| {
         let wave = |k: usize| r.waves.get(k).map(|w| (w.1, w.2));
         let (h0, h1) = (wave(0), wave(1));
-        let m = plate_motion(r);
+        let m = plate_motion(r).map(|m| (m.drift, m.heave, m.pitch, m.bend));
         let e = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.6e}"));
         format!(
             "{},{},{},{},{},{},{},{},{},{:.1},{},{:.3},{:.3},{},{},{},{},{},{},{},{},{},{},{},{},{}",
@@ -1100,17 +1136,28 @@ fn plate_section(w: &mut String, runs: &[RunResult]) -> Result<(), Failure> {
         w,
         "The plate floats free (PHYSICS.md §6: the paper does not say how it is held), so the \
          waves push it towards the beach. Heave and pitch are standard deviations over the last \
-         30 s; bending is the largest distance of an ice particle from the plate's best rigid \
+         30 s (the mean heave is the plate's mean level against its start; it is submerged when \
+         it has sunk by more than its 4.15 cm freeboard); bending is the largest distance of an ice particle from the plate's best rigid \
          motion over the run (round-off for rigid ice).\n\n![plate motion](seed_study_plate.png)\n"
     )?;
     writeln!(
         w,
-        "| case | drift at the end (m) | heave (m) | pitch (°) | largest bending (m) |"
+        "| case | state at the end | drift at the end (m) | mean heave (m) | heave (m) | pitch (°) | largest bending (m) |"
     )?;
-    writeln!(w, "|---|---|---|---|---|")?;
+    writeln!(w, "|---|---|---|---|---|---|---|")?;
     for r in runs {
-        if let Some((d, h, p, b)) = plate_motion(r) {
-            writeln!(w, "| {} | {d:.3} | {h:.4} | {p:.2} | {b:.2e} |", r.label())?;
+        if let Some(m) = plate_motion(r) {
+            writeln!(
+                w,
+                "| {} | {} | {:.3} | {:.3} | {:.4} | {:.2} | {:.2e} |",
+                r.label(),
+                m.state(&r.scene),
+                m.drift,
+                m.level,
+                m.heave,
+                m.pitch,
+                m.bend
+            )?;
         }
     }
     Ok(())
