@@ -974,6 +974,7 @@ fn write_doc(args: &Args, runs: &[RunResult]) -> Result<(), Failure> {
     planar_section(w, args.t_end)?;
     plate_section(w, runs)?;
     cost_section(w, runs)?;
+    convergence_section(w, runs)?;
     write_atomic(&args.doc.join("seed-study.md"), md.as_bytes())?;
     Ok(())
 }
@@ -1285,6 +1286,57 @@ fn planar_section(w: &mut String, t_end: f64) -> Result<(), Failure> {
             w,
             "\nThe planar melt is not within 10% of the exact at any Δx here."
         )?,
+    }
+    Ok(())
+}
+
+/// Each case's quantities side by side over Δx (coarse to fine).
+fn convergence_section(w: &mut String, runs: &[RunResult]) -> Result<(), Failure> {
+    let mut dxs: Vec<f64> = runs.iter().map(RunResult::dx).collect();
+    dxs.sort_by(|a, b| b.total_cmp(a));
+    dxs.dedup();
+    writeln!(w, "\n## Convergence with Δx\n")?;
+    let head: Vec<String> = dxs
+        .iter()
+        .map(|d| format!("Δx = {} cm", d * 100.0))
+        .collect();
+    writeln!(w, "| case | quantity | {} |", head.join(" | "))?;
+    writeln!(w, "|---|---|{}", "---|".repeat(dxs.len()))?;
+    let mut names: Vec<&str> = runs.iter().map(|r| r.scene.name.as_str()).collect();
+    names.dedup();
+    type Quantity = (&'static str, fn(&RunResult) -> Option<f64>, usize);
+    let quantities: [Quantity; 6] = [
+        ("H over 6–12 s (m)", |r| r.waves.first().map(|w| w.1), 3),
+        ("λ over 6–12 s (m)", |r| r.waves.first().map(|w| w.2), 3),
+        (
+            "melt at the end (kg/m)",
+            |r| r.melt_series.last().map(|p| p.1),
+            4,
+        ),
+        ("reached (s)", |r| Some(r.reached), 1),
+        (
+            "drift at the end (m)",
+            |r| plate_motion(r).map(|m| m.drift),
+            2,
+        ),
+        ("wall time (h)", |r| Some(r.wall_s / 3600.0), 2),
+    ];
+    for name in names {
+        for (label, get, digits) in &quantities {
+            let cells: Vec<String> = dxs
+                .iter()
+                .map(|d| {
+                    let run = runs
+                        .iter()
+                        .find(|r| r.scene.name == name && (r.dx() - d).abs() < 1e-12);
+                    opt(run.and_then(get), *digits)
+                })
+                .collect();
+            if cells.iter().all(|c| c == "—") {
+                continue;
+            }
+            writeln!(w, "| {name} | {label} | {} |", cells.join(" | "))?;
+        }
     }
     Ok(())
 }
