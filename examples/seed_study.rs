@@ -957,7 +957,10 @@ fn write_doc(args: &Args, runs: &[RunResult]) -> Result<(), Failure> {
     writeln!(
         w,
         "\nThe fluid share is the fluid step's part of the wall time (neighbours, PPE, \
-         shifting); the rest is the ice (its sub-steps), the interface, heat and output.\n"
+         shifting); the rest is the ice (its sub-steps), the interface, heat and output. Wall \
+         times are those of the runs as they ran: where runs shared the machine with others \
+         (the threads column says how many each had), compare the µs per particle-step and \
+         the fluid share rather than the wall times of two runs.\n"
     )?;
     for r in runs.iter().filter(|r| !r.failure.is_empty()) {
         writeln!(
