@@ -231,7 +231,12 @@ struct Summary(BTreeMap<String, String>);
 
 impl Summary {
     fn read(dir: &Path) -> Result<Self, Failure> {
-        let text = std::fs::read_to_string(dir.join("summary.csv"))?;
+        Self::read_file(&dir.join("summary.csv"))
+    }
+
+    /// Any `quantity,value` file.
+    fn read_file(path: &Path) -> Result<Self, Failure> {
+        let text = std::fs::read_to_string(path)?;
         Ok(Self(
             text.lines()
                 .skip(1)
@@ -249,7 +254,7 @@ impl Summary {
         Ok(self
             .0
             .get(key)
-            .ok_or(format!("no {key} in summary.csv"))?
+            .ok_or(format!("no {key} in the quantity,value file"))?
             .parse()?)
     }
 }
@@ -264,14 +269,7 @@ struct StudyRun {
 
 impl StudyRun {
     fn read(dir: &Path) -> Result<Self, Failure> {
-        let s = Summary(
-            std::fs::read_to_string(dir.join("study_run.csv"))?
-                .lines()
-                .skip(1)
-                .filter_map(|l| l.split_once(','))
-                .map(|(k, v)| (k.to_string(), v.to_string()))
-                .collect(),
-        );
+        let s = Summary::read_file(&dir.join("study_run.csv"))?;
         Ok(Self {
             wall_s: s.get("wall_s")?,
             segments: s.get("segments")? as usize,
