@@ -8,9 +8,11 @@ use floe_isph::{Boundary, Fluid, Isph};
 use floe_kernel::{CellGrid, Kernel, NeighbourList, Pairs, ParticleSet, Periodicity, Vector};
 
 mod contact;
+mod mooring;
 mod state;
 
 pub use contact::{CONTACT_OMEGA_DT, wall_contact_force};
+pub use mooring::Mooring;
 pub use state::{HeatState, SimulationState, SolidState, WallState};
 
 /// Read access to the whole state after each step: probes, output, checkpoints (the
@@ -99,6 +101,8 @@ pub struct Modules {
     pub structures: usize,
     /// Structure particles over all structures.
     pub structure_particles: usize,
+    /// Structures on a [`Mooring`] ([`SimulationBuilder::moor`]).
+    pub moored_structures: usize,
     /// Whether heat conduction is on ([`SimulationBuilder::heat`]).
     pub heat: bool,
     /// Structures that take part in heat conduction
@@ -120,7 +124,11 @@ impl std::fmt::Display for Modules {
             self.structures
         )?;
         if self.structures > 0 {
-            write!(f, " ({} particles)", self.structure_particles)?;
+            write!(f, " ({} particles", self.structure_particles)?;
+            if self.moored_structures > 0 {
+                write!(f, ", {} moored", self.moored_structures)?;
+            }
+            write!(f, ")")?;
         } else {
             write!(f, " (off)")?;
         }
@@ -233,6 +241,10 @@ struct Solid<const D: usize> {
     contact: Vec<Vector<D>>,
     /// Solid particles → one wall set's neighbours (reused over the wall sets).
     to_wall: NeighbourList,
+    /// The body's mooring ([`SimulationBuilder::moor`]) with its anchor, and the forces it
+    /// exerts on the particles.
+    mooring: Option<(Mooring, Vector<D>)>,
+    mooring_force: Vec<Vector<D>>,
     /// The body's thermal state, if it conducts heat.
     thermal: Option<SolidThermal>,
 }
@@ -329,6 +341,7 @@ pub struct SimulationBuilder<K: Kernel<D>, const D: usize> {
     fluid: Fluid<D>,
     walls: Vec<(ParticleSet<D>, Option<Box<dyn Motion<D>>>)>,
     structures: Vec<(Box<dyn Structure<D>>, Option<ThermalInit>)>,
+    moorings: Vec<(usize, Mooring)>,
     heat: Option<(Heat<K, D>, ThermalInit)>,
     max_dt: f64,
     boundary_acceleration: bool,
@@ -344,6 +357,7 @@ impl<K: Kernel<D>, const D: usize> SimulationBuilder<K, D> {
             fluid,
             walls: Vec::new(),
             structures: Vec::new(),
+            moorings: Vec::new(),
             heat: None,
             max_dt: f64::INFINITY,
             boundary_acceleration: false,
@@ -455,6 +469,16 @@ impl<K: Kernel<D>, const D: usize> SimulationBuilder<K, D> {
         self
     }
 
+    /// Moors structure `structure` (its index in the order added) with a weak horizontal
+    /// spring and dashpot on its centre of mass ([`Mooring`]), anchored where the centre of
+    /// mass is when the simulation is built. A structure has at most one mooring (a second
+    /// call replaces the first).
+    pub fn moor(mut self, structure: usize, mooring: Mooring) -> Self {
+        self.moorings.retain(|(i, _)| *i != structure);
+        self.moorings.push((structure, mooring));
+        self
+    }
+
     /// Switches heat conduction on (PHYSICS.md §3, eqs. 11–12 as corrected there): `solver`
     /// conducts heat across the fluid (thermal law `fluid_material`, specific enthalpy
     /// `fluid_enthalpy` per fluid particle, J/kg) and the structures added with
@@ -486,6 +510,11 @@ impl<K: Kernel<D>, const D: usize> SimulationBuilder<K, D> {
             wall_particles: self.walls.iter().map(|(p, _)| p.len()).sum(),
             structures: self.structures.len(),
             structure_particles: self.structures.iter().map(|(s, _)| s.len()).sum(),
+            moored_structures: self
+                .moorings
+                .iter()
+                .filter(|(i, _)| *i < self.structures.len())
+                .count(),
             heat: self.heat.is_some(),
             thermal_structures: self.structures.iter().filter(|(_, t)| t.is_some()).count(),
             melting_structures: self
@@ -499,8 +528,9 @@ impl<K: Kernel<D>, const D: usize> SimulationBuilder<K, D> {
     /// The simulation.
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] for `max_dt` not `> 0` (or NaN), an empty structure or a
-    /// wall set whose particle data are invalid; [`Error::Interface`] if no neighbour grid can
+    /// [`Error::InvalidParameter`] for `max_dt` not `> 0` (or NaN), an empty structure, a
+    /// wall set whose particle data are invalid or a mooring of no structure or with negative
+    /// coefficients; [`Error::Interface`] if no neighbour grid can
     /// be made for the kernel's support.
     pub fn build(self) -> Result<Simulation<K, D>> {
         if !(self.relaxation > 0.0 && self.relaxation <= 1.0) {
@@ -567,6 +597,16 @@ impl<K: Kernel<D>, const D: usize> SimulationBuilder<K, D> {
                 rule: "thermal structures need heat switched on (SimulationBuilder::heat)",
             });
         }
+        for (i, m) in &self.moorings {
+            if *i >= self.structures.len() {
+                return Err(Error::InvalidParameter {
+                    name: "moor: structure index (in value)",
+                    value: *i as f64,
+                    rule: "must name a structure added before build",
+                });
+            }
+            m.validate()?;
+        }
         let mut solids = Vec::with_capacity(self.structures.len());
         for (i, (body, thermal)) in self.structures.into_iter().enumerate() {
             if body.is_empty() {
@@ -586,6 +626,11 @@ impl<K: Kernel<D>, const D: usize> SimulationBuilder<K, D> {
                     rule: "one enthalpy per structure particle",
                 });
             }
+            let mooring = self
+                .moorings
+                .iter()
+                .find(|(j, _)| *j == i)
+                .map(|(_, m)| (*m, mooring::centre_of_mass(body.masses(), body.positions())));
             solids.push(Solid {
                 body,
                 id: i,
@@ -601,6 +646,8 @@ impl<K: Kernel<D>, const D: usize> SimulationBuilder<K, D> {
                 from_fluid: NeighbourList::new(),
                 contact: Vec::new(),
                 to_wall: NeighbourList::new(),
+                mooring,
+                mooring_force: Vec::new(),
                 thermal: thermal.map(|(material, enthalpy)| SolidThermal {
                     material,
                     enthalpy,
@@ -1167,14 +1214,27 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
             } else {
                 s.applied.clone_from_slice_resized(&s.force);
             }
-            for ((e, a), c) in s
+            s.mooring_force.clear();
+            if let Some((m, anchor)) = &s.mooring {
+                let b = s.body.as_ref();
+                m.forces(
+                    b.masses(),
+                    [b.positions(), b.velocities(), &s.acceleration],
+                    anchor,
+                    dt,
+                    &mut s.mooring_force,
+                );
+            }
+            s.mooring_force.resize(s.applied.len(), Vector::zeros());
+            for (((e, a), c), m) in s
                 .body
                 .external_forces_mut()
                 .iter_mut()
                 .zip(&s.applied)
                 .zip(&s.contact)
+                .zip(&s.mooring_force)
             {
-                *e = a + c;
+                *e = a + c + m;
             }
             s.previous_velocity
                 .clone_from_slice_resized(s.body.velocities());

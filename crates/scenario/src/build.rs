@@ -8,7 +8,7 @@ use crate::geometry::{
 use crate::motion::{PaperPiston, RampedSinusoid, TimeSeries};
 use crate::scene::{PistonMotion, PlateConstraint, PlateModel, Scene};
 use crate::{Error, Result};
-use floe_coupling::{Simulation, SimulationBuilder};
+use floe_coupling::{Mooring, Simulation, SimulationBuilder};
 use floe_elastic::{
     Constraint, ElasticBody, ElasticParams, Material, Motion, RigidBody, SaintVenantKirchhoff,
     Structure,
@@ -271,12 +271,17 @@ impl Scene {
                     )?)
                 }
             };
+            let mass: f64 = body.masses().iter().sum();
             builder = if self.heat.is_some() {
                 let e = ice.enthalpy(spec.temperature, 0.0);
                 builder.thermal_structure(body, Box::new(ice.clone()), vec![e; initial.len()])
             } else {
                 builder.structure(body)
             };
+            if let Some(period) = spec.mooring_period {
+                let zeta = spec.mooring_damping_ratio.unwrap_or(1.0);
+                builder = builder.moor(bodies.len(), Mooring::with_period(mass, period, zeta)?);
+            }
             bodies.push(Body {
                 model: spec.model,
                 initial,

@@ -231,6 +231,14 @@ pub struct PlateSpec {
     /// How a rigid plate is held.
     #[serde(default)]
     pub constraint: PlateConstraint,
+    /// A weak horizontal mooring of a free plate (`floe_coupling::Mooring`, PHYSICS.md §6):
+    /// the surge period `T` (s) of the plate's mass on the spring, `k = M (2π/T)²`, anchored
+    /// at the plate's initial centre. None (the default): the plate drifts freely.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mooring_period: Option<f64>,
+    /// The mooring's damping ratio `ζ` (`c = 2 ζ √(k M)`); default 1, critical.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mooring_damping_ratio: Option<f64>,
 }
 
 fn default_ice_density() -> f64 {
@@ -412,7 +420,8 @@ impl Scene {
 
     /// The paper's scene (PHYSICS.md §6) built in Rust: basin 16 m × 4 m, depth 1.2 m,
     /// piston `S = 0.1 m`, `T = 1.5 s` (eq. 15), 18° beach from `x = 12 m`, an elastic ice
-    /// plate 2 m × 0.5 m (`E = 1e8 Pa`, −1 °C) centred at `x = 7 m`, water at 20 °C, 300 s,
+    /// plate 2 m × 0.5 m (`E = 1e8 Pa`, −1 °C) centred at `x = 10 m` on a weak horizontal
+    /// mooring (surge period 10 s, critically damped), water at 20 °C, 300 s,
     /// cubic spline; at spacing `dx` (the paper: 0.01 m). Gauges every metre from 2 to 8 m
     /// (the paddle's mean position is at `x = S`), interface-force relaxation 0.5 and
     /// artificial viscosity 0.05 (the fluid's free surface needs it, `docs/ARCHITECTURE.md`).
@@ -469,6 +478,8 @@ impl Scene {
                 poisson_ratio: 0.3,
                 temperature: -1.0,
                 constraint: PlateConstraint::Free,
+                mooring_period: Some(10.0),
+                mooring_damping_ratio: None,
             }],
             heat: Some(HeatSpec {}),
             coupling: CouplingSpec { relaxation: 0.5 },
@@ -685,6 +696,29 @@ impl Scene {
                         "an elastic plate floats free",
                     ));
                 }
+            }
+            if let Some(period) = p.mooring_period {
+                check(
+                    &key("mooring_period"),
+                    period,
+                    period > 0.0,
+                    "the mooring's surge period must be > 0 s",
+                )?;
+                if p.constraint != PlateConstraint::Free {
+                    return Err(Error::invalid(
+                        key("mooring_period"),
+                        period,
+                        "only a free plate is moored (a held plate does not drift)",
+                    ));
+                }
+            }
+            if let Some(zeta) = p.mooring_damping_ratio {
+                check(
+                    &key("mooring_damping_ratio"),
+                    zeta,
+                    zeta >= 0.0 && p.mooring_period.is_some(),
+                    "must be >= 0, with a mooring_period",
+                )?;
             }
             check(
                 &key("temperature"),

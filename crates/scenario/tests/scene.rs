@@ -53,7 +53,7 @@ fn non_numeric_and_missing_values_name_the_key() {
 
 #[test]
 fn out_of_range_values_name_key_value_and_rule() {
-    let cases: [(&str, &str, &str); 10] = [
+    let cases: [(&str, &str, &str); 12] = [
         ("length = 16.0", "length = -16.0", "tank.length"),
         ("length = 16.0", "length = 0.0", "tank.length"),
         ("dx = 0.04 ", "dx = 0.0 ", "resolution.dx"),
@@ -74,6 +74,16 @@ fn out_of_range_values_name_key_value_and_rule() {
             "relaxation = 0.5",
             "relaxation = 1.5",
             "coupling.relaxation",
+        ),
+        (
+            "mooring_period = 10.0",
+            "mooring_period = -10.0",
+            "plate[0].mooring_period",
+        ),
+        (
+            "mooring_period = 10.0",
+            "mooring_period = 10.0\nmooring_damping_ratio = -1.0",
+            "plate[0].mooring_damping_ratio",
         ),
     ];
     for (from, to, key) in cases {
