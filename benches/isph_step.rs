@@ -1,6 +1,8 @@
 //! The incompressible SPH step at ~10⁴ and ~10⁵ fluid particles on two scenes — the still
 //! 2-D tank and the dam break (a square column collapsing, in its first steps) — with the
-//! iterative (CG + IC(0)) and the direct (sparse Cholesky) pressure solver side by side:
+//! iterative (floe's CG + IC(0)), the direct (sparse Cholesky) pressure solver and, as the
+//! baseline floe's CG replaced, faer's matrix-free CG with faer-precond's IC(0), side by
+//! side:
 //!
 //! - `isph_step/<scene>/N=…/<solver>/step`: one full step;
 //! - `…/assemble`, `…/solve`: the PPE assembly alone and the PPE solve alone, timed inside
@@ -15,6 +17,14 @@
 //! Run with `cargo bench --bench isph_step`; filter with e.g. `-- dam_break/N=1e4`.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use dyn_stack::{MemBuffer, MemStack};
+use faer::matrix_free::InitialGuessStatus;
+use faer::matrix_free::conjugate_gradient::{
+    CgError, CgParams, conjugate_gradient, conjugate_gradient_scratch,
+};
+use faer::sparse::SparseColMatRef;
+use faer::{MatMut, MatRef, Par};
+use faer_precond::Ic0;
 use floe::isph::cases::{martin_moyce_scene, tank_at_rest};
 use floe::isph::{
     Boundary, ConjugateGradient, Fluid, FluidParams, Isph, PressureSolver, SparseCholesky,
@@ -30,10 +40,59 @@ const SIZES: [(usize, &str); 2] = [(100, "1e4"), (316, "1e5")];
 type SolverFactory = fn() -> Box<dyn PressureSolver>;
 
 /// The solvers compared.
-const SOLVERS: [(&str, SolverFactory); 2] = [
+const SOLVERS: [(&str, SolverFactory); 3] = [
     ("cg-ic0", || Box::new(ConjugateGradient::default())),
+    ("faer-cg-ic0", || Box::new(FaerCg)),
     ("cholesky", || Box::new(SparseCholesky)),
 ];
+
+/// faer 0.24's `matrix_free::conjugate_gradient` with faer-precond's IC(0), sequential: the
+/// PPE solver before floe's own (`floe::kernel::sparse::Pcg`), kept here as its baseline.
+#[derive(Debug)]
+struct FaerCg;
+
+impl PressureSolver for FaerCg {
+    fn name(&self) -> &'static str {
+        "faer CG + IC(0)"
+    }
+
+    fn solve(
+        &mut self,
+        a: SparseColMatRef<'_, usize, f64>,
+        b: &[f64],
+        x: &mut [f64],
+        tolerance: f64,
+        max_iterations: usize,
+    ) -> Result<usize, String> {
+        let pc = Ic0::try_new(a).map_err(|e| format!("IC(0): {e:?}"))?;
+        let n = b.len();
+        let par = Par::Seq;
+        let mut buffer = MemBuffer::new(conjugate_gradient_scratch(&pc, a, 1, par));
+        let params = CgParams {
+            // faer 0.24.4 reports false convergence with `Zero`.
+            initial_guess: InitialGuessStatus::MaybeNonZero,
+            abs_tolerance: 0.0,
+            rel_tolerance: tolerance,
+            max_iters: max_iterations,
+            ..Default::default()
+        };
+        let result = conjugate_gradient(
+            MatMut::from_column_major_slice_mut(x, n, 1),
+            &pc,
+            a,
+            MatRef::from_column_major_slice(b, n, 1),
+            params,
+            |_| {},
+            par,
+            MemStack::new(&mut buffer),
+        );
+        match result {
+            Ok(info) => Ok(info.iter_count),
+            Err(CgError::NoConvergence { .. }) => Ok(max_iterations),
+            Err(e) => Err(format!("{e:?}")),
+        }
+    }
+}
 
 /// A scene: the solver, its fluid and its walls, and the fluid at the start with the time
 /// since it was last restarted from it.

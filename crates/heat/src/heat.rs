@@ -6,16 +6,11 @@ use crate::{
     ConductivityMean, Error, HeatParams, ImplicitParams, ImplicitSolver, Integrator, Laplacian,
     Result, ThermalBoundary, ThermalSet,
 };
-use dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::solvers::Solve;
-use faer::matrix_free::InitialGuessStatus;
-use faer::matrix_free::conjugate_gradient::{
-    CgError, CgParams, conjugate_gradient, conjugate_gradient_scratch,
-};
 use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
-use faer::{MatMut, MatRef, Par, Side};
-use faer_precond::Ic0;
+use faer::{MatMut, Side};
+use floe_kernel::sparse::{Pcg, SymmetricCsr};
 use floe_kernel::{CellGrid, Kernel, NeighbourList, Periodicity};
 use rayon::prelude::*;
 use std::ops::AddAssign;
@@ -94,6 +89,8 @@ struct Implicit {
     /// Sparsity pattern of the cached symbolic factorisation.
     pattern: (Vec<usize>, Vec<usize>),
     symbolic: Option<SymbolicLlt<usize>>,
+    /// The iterative solver ([`ImplicitSolver::ConjugateGradient`]) and its buffers.
+    pcg: Pcg,
 }
 
 impl std::fmt::Debug for Implicit {
@@ -981,40 +978,18 @@ impl<K: Kernel<D>, const D: usize> Heat<K, D> {
                 tolerance,
                 max_iterations,
             } => {
-                let pc = Ic0::try_new(a).map_err(|e| Error::SolverFailed {
-                    solver: "CG + IC(0)",
-                    reason: format!("IC(0) preconditioner: {e:?}"),
-                })?;
-                let par = Par::rayon(0);
-                let mut buffer = MemBuffer::new(conjugate_gradient_scratch(&pc, a, 1, par));
-                let params = CgParams {
-                    // faer 0.24.4 reports false convergence with `Zero`: always MaybeNonZero.
-                    initial_guess: InitialGuessStatus::MaybeNonZero,
-                    abs_tolerance: 0.0,
-                    rel_tolerance: tolerance,
-                    max_iters: max_iterations,
-                    ..Default::default()
+                let csr = SymmetricCsr {
+                    ptr: &m.col_ptr,
+                    idx: &m.row_idx,
+                    values: &m.values,
                 };
-                let result = conjugate_gradient(
-                    MatMut::from_column_major_slice_mut(&mut m.solution, n, 1),
-                    &pc,
-                    a,
-                    MatRef::from_column_major_slice(&m.rhs, n, 1),
-                    params,
-                    |_| {},
-                    par,
-                    MemStack::new(&mut buffer),
-                );
-                let iterations = match result {
-                    Ok(info) => info.iter_count,
-                    Err(CgError::NoConvergence { .. }) => max_iterations,
-                    Err(e) => {
-                        return Err(Error::SolverFailed {
-                            solver: "CG + IC(0)",
-                            reason: format!("{e:?}"),
-                        });
-                    }
-                };
+                let iterations = m
+                    .pcg
+                    .solve(csr, &m.rhs, &mut m.solution, tolerance, max_iterations)
+                    .map_err(|reason| Error::SolverFailed {
+                        solver: "CG + IC(0)",
+                        reason,
+                    })?;
                 let residual = relative_residual(m);
                 if residual > tolerance * 10.0 {
                     return Err(Error::NotConverged {

@@ -65,7 +65,7 @@ pub enum ImplicitSolver {
     /// Sparse Cholesky factorisation (faer, symbolic factorisation reused while the pattern
     /// is unchanged). Default: exact to round-off.
     Cholesky,
-    /// Conjugate gradient preconditioned by IC(0) (faer + faer-precond), warm-started from
+    /// Conjugate gradient preconditioned by IC(0) (`floe_kernel::sparse::Pcg`), warm-started from
     /// the previous temperatures, to relative residual `tolerance`.
     ConjugateGradient {
         /// Relative residual `|b - A x|/|b|` to reach.

@@ -4,16 +4,11 @@
 //! Dirichlet unknowns of the free surface eliminated, equal-mass symmetrisation, sign
 //! flipped), stored as a faer compressed-sparse-column matrix with both triangles.
 
-use dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::solvers::Solve;
-use faer::matrix_free::conjugate_gradient::{
-    CgError, CgParams, conjugate_gradient, conjugate_gradient_scratch,
-};
-use faer::matrix_free::{InitialGuessStatus, Precond};
 use faer::sparse::SparseColMatRef;
 use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
-use faer::{MatMut, MatRef, Par, Side};
-use faer_precond::{Ic0, JacobiPrecond};
+use faer::{MatMut, Side};
+use floe_kernel::sparse::{Pcg, PcgPreconditioner, SymmetricCsr};
 
 /// Solves `A x = b` for the PPE.
 ///
@@ -43,25 +38,36 @@ pub trait PressureSolver: Send + std::fmt::Debug {
 pub enum Preconditioner {
     /// Diagonal scaling.
     Jacobi,
-    /// Zero-fill incomplete Cholesky, IC(0) (faer-precond). Default.
+    /// Zero-fill incomplete Cholesky, IC(0). Default.
     IncompleteCholesky,
 }
 
-/// Preconditioned conjugate gradient (faer's `matrix_free::conjugate_gradient`), warm
-/// started from `x`.
+/// Preconditioned conjugate gradient ([`floe_kernel::sparse::Pcg`]), warm started from `x`.
+///
+/// It replaced faer's `matrix_free::conjugate_gradient` with faer-precond's IC(0), which
+/// spent a third of its time outside the matrix and the triangular solves (dense
+/// matrix-product set-up for its one-column inner products); see `docs/ARCHITECTURE.md`.
 #[derive(Debug, Clone)]
 pub struct ConjugateGradient {
-    /// The preconditioner.
-    pub preconditioner: Preconditioner,
-    diagonal: Vec<f64>,
+    pcg: Pcg,
 }
 
 impl ConjugateGradient {
     /// CG with the given preconditioner.
     pub fn new(preconditioner: Preconditioner) -> Self {
         Self {
-            preconditioner,
-            diagonal: Vec::new(),
+            pcg: Pcg::new(match preconditioner {
+                Preconditioner::Jacobi => PcgPreconditioner::Jacobi,
+                Preconditioner::IncompleteCholesky => PcgPreconditioner::IncompleteCholesky,
+            }),
+        }
+    }
+
+    /// The preconditioner.
+    pub fn preconditioner(&self) -> Preconditioner {
+        match self.pcg.preconditioner() {
+            PcgPreconditioner::Jacobi => Preconditioner::Jacobi,
+            PcgPreconditioner::IncompleteCholesky => Preconditioner::IncompleteCholesky,
         }
     }
 }
@@ -74,7 +80,7 @@ impl Default for ConjugateGradient {
 
 impl PressureSolver for ConjugateGradient {
     fn name(&self) -> &'static str {
-        match self.preconditioner {
+        match self.preconditioner() {
             Preconditioner::Jacobi => "CG + Jacobi",
             Preconditioner::IncompleteCholesky => "CG + IC(0)",
         }
@@ -88,75 +94,14 @@ impl PressureSolver for ConjugateGradient {
         tolerance: f64,
         max_iterations: usize,
     ) -> Result<usize, String> {
-        match self.preconditioner {
-            Preconditioner::Jacobi => {
-                diagonal_into(a, &mut self.diagonal);
-                let pc = JacobiPrecond::try_from_diagonal(&self.diagonal)
-                    .map_err(|e| format!("Jacobi preconditioner: {e:?}"))?;
-                run_cg(pc, a, b, x, tolerance, max_iterations)
-            }
-            Preconditioner::IncompleteCholesky => {
-                let pc = Ic0::try_new(a).map_err(|e| format!("IC(0) preconditioner: {e:?}"))?;
-                run_cg(pc, a, b, x, tolerance, max_iterations)
-            }
-        }
-    }
-}
-
-/// faer's CG with preconditioner `pc`; always `MaybeNonZero` initial guess (faer 0.24.4
-/// reports false convergence with `Zero`).
-fn run_cg(
-    pc: impl Precond<f64>,
-    a: SparseColMatRef<'_, usize, f64>,
-    b: &[f64],
-    x: &mut [f64],
-    tolerance: f64,
-    max_iterations: usize,
-) -> Result<usize, String> {
-    let n = b.len();
-    // Sequential: the IC(0) triangular solves are sequential anyway, and splitting the
-    // vector operations of every iteration over rayon threads cost more than it gained —
-    // dam-break column, one step on 2 threads: 54.0 → 44.6 ms at 10⁴ particles and
-    // 1.63 → 1.32 s at 10⁵ (`cargo bench --bench isph_step -- dam_break`); the rest of the
-    // step still runs in parallel.
-    let par = Par::Seq;
-    let mut buffer = MemBuffer::new(conjugate_gradient_scratch(&pc, a, 1, par));
-    let params = CgParams {
-        initial_guess: InitialGuessStatus::MaybeNonZero,
-        abs_tolerance: 0.0,
-        rel_tolerance: tolerance,
-        max_iters: max_iterations,
-        ..Default::default()
-    };
-    let result = conjugate_gradient(
-        MatMut::from_column_major_slice_mut(x, n, 1),
-        &pc,
-        a,
-        MatRef::from_column_major_slice(b, n, 1),
-        params,
-        |_| {},
-        par,
-        MemStack::new(&mut buffer),
-    );
-    match result {
-        Ok(info) => Ok(info.iter_count),
-        // The caller's true-residual check reports the failure with its context.
-        Err(CgError::NoConvergence { .. }) => Ok(max_iterations),
-        Err(e) => Err(format!("{e:?}")),
-    }
-}
-
-/// The diagonal of `a` into `out` (zero where a column has no diagonal entry).
-fn diagonal_into(a: SparseColMatRef<'_, usize, f64>, out: &mut Vec<f64>) {
-    let n = a.ncols();
-    out.clear();
-    out.resize(n, 0.0);
-    let (sym, val) = a.parts();
-    for (j, d) in out.iter_mut().enumerate() {
-        let range = sym.col_range(j);
-        if let Some(k) = sym.row_idx()[range.clone()].iter().position(|&i| i == j) {
-            *d = val[range.start + k];
-        }
+        let (symbolic, values) = a.parts();
+        // Symmetric with both triangles: the compressed columns are the compressed rows.
+        let csr = SymmetricCsr {
+            ptr: symbolic.col_ptr(),
+            idx: symbolic.row_idx(),
+            values,
+        };
+        self.pcg.solve(csr, b, x, tolerance, max_iterations)
     }
 }
 

@@ -52,6 +52,7 @@ pub mod operators;
 pub mod particles;
 pub mod periodic;
 pub mod reorder;
+pub mod sparse;
 
 pub use error::{Error, Result};
 pub use kernel::{
