@@ -1,7 +1,8 @@
 //! One elastic sub-step (kick–drift–kick with one force evaluation: deformation gradient,
 //! stress, hourglass and damping terms, forces) of a free square sea-ice floe (E = 1e8 Pa, ν = 0.3,
-//! Δx = 1 cm, h = 1.3 Δx, default hourglass and Kelvin–Voigt damping) at 10⁴ and ~10⁵
-//! particles, on 1 and 2 rayon threads. Criterion reports time per sub-step; elements =
+//! Δx = 1 cm, h = 1.3 Δx, default hourglass and Kelvin–Voigt damping) at 625 particles
+//! (the size of the seed scene's plate at Δx = 4 cm, run on the calling thread), 10⁴ and
+//! ~10⁵ particles, on 1 and 2 rayon threads. Criterion reports time per sub-step; elements =
 //! particles, so the throughput is particle-sub-steps per second.
 //!
 //! Run with `cargo bench --bench elastic_substep`; filter with e.g. `-- N=1e4`.
@@ -11,8 +12,8 @@ use floe::elastic::Structure;
 use floe::elastic::cases::ice_floe;
 use std::time::Duration;
 
-/// Floe sizes: particles per side (10⁴, 99 856 particles).
-const SIZES: [(usize, &str); 2] = [(100, "1e4"), (316, "1e5")];
+/// Floe sizes: particles per side (625, 10⁴, 99 856 particles).
+const SIZES: [(usize, &str); 3] = [(25, "6e2"), (100, "1e4"), (316, "1e5")];
 
 /// Rayon thread counts measured.
 const THREADS: [usize; 2] = [1, 2];

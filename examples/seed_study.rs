@@ -896,8 +896,13 @@ fn write_doc(args: &Args, runs: &[RunResult]) -> Result<(), Failure> {
          (issue 8); do not edit by hand. The scene is the paper's (Meylan, Tran-Duc & \
          Thamwattana, section 4; PHYSICS.md §6): a 16 m flume, 1.2 m of water at 20 °C, the \
          piston `x(t) = S cos(2πt/T − π)` with S = 0.1 m and T = 1.5 s, an 18° beach and a \
-         free 2 m × 0.5 m ice plate at −1 °C (E = 1e8 Pa), for 300 s. The still-water twin has \
-         no piston; the rigid variants replace the elastic plate by a rigid one. Machine: {}.\n",
+         2 m × 0.5 m ice plate at −1 °C (E = 1e8 Pa), for 300 s. The paper does not say how \
+         its plate is held; with waves ours is on a weak horizontal mooring (a critically \
+         damped spring of 10 s surge period on its centre of mass, `plate.mooring_period`), \
+         which leaves heave, pitch and bending free but stops the wave drift that otherwise \
+         carries it onto the beach within the 300 s. The still-water twin has no piston and \
+         a free plate (no drift force to hold); the rigid variants replace the elastic plate \
+         by a rigid one. Machine: {}.\n",
         args.t_end,
         machine()
     )?;

@@ -2,7 +2,7 @@
 //! prescribed [`Motion`] of driven particles.
 
 use crate::{Result, StructureState};
-use floe_kernel::Vector;
+use floe_kernel::{Matrix, Vector};
 
 /// A solid body made of particles, as the fluid and the coupling see it (`DESIGN.md`, step 6
 /// of one coupled step): a particle view, external per-particle forces in, `advance(dt)` with
@@ -69,6 +69,14 @@ pub trait Structure<const D: usize>: Send {
     /// [`Error::StateMismatch`](crate::Error::StateMismatch) for another kind of body's
     /// state or one of another size (nothing is changed).
     fn restore(&mut self, state: &StructureState<D>) -> Result<()>;
+
+    /// Writes the Cauchy stress `σ = J⁻¹ P Fᵀ` of each particle into `out` (Pa) and returns
+    /// `true`, for a body that has a stress field; a rigid body has none and returns `false`
+    /// (the default), leaving `out` empty.
+    fn cauchy_stress(&self, out: &mut Vec<Matrix<D>>) -> bool {
+        out.clear();
+        false
+    }
 
     /// Total kinetic energy `Σ ½ m |v|²` (J; per unit depth in 2-D).
     fn kinetic_energy(&self) -> f64 {

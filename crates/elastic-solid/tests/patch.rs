@@ -55,6 +55,17 @@ fn check_affine<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize>(
             "particle {i}: P = {p} differs from {exact}"
         );
     }
+    // The Cauchy stress of the output: σ = P(A) Aᵀ / det A, symmetric.
+    let mut sigma = Vec::new();
+    assert!(body.cauchy_stress(&mut sigma));
+    let exact_sigma = exact * a.transpose() / floe_kernel::linalg::determinant(&a);
+    assert!((exact_sigma - exact_sigma.transpose()).amax() <= 1e-9 * exact_sigma.amax());
+    for (i, s) in sigma.iter().enumerate() {
+        assert!(
+            (s - exact_sigma).amax() <= 1e-10 * exact_sigma.amax(),
+            "particle {i}: σ = {s} differs from {exact_sigma}"
+        );
+    }
 }
 
 #[test]

@@ -76,6 +76,9 @@ pub struct ParticleFrame {
     pub force: Vec<Vector<2>>,
     /// Free-surface flag of fluid particles (0 or 1).
     pub free_surface: Vec<bool>,
+    /// Cauchy stress `(σ_xx, σ_yy, σ_xy)` of elastic-body particles (Pa; zero elsewhere,
+    /// `floe_elastic::Structure::cauchy_stress`).
+    pub stress: Vec<[f64; 3]>,
 }
 
 impl ParticleFrame {
@@ -114,7 +117,8 @@ fn data_array(
 
 /// The frame as a VTK XML unstructured grid (`.vtu`, ASCII) of vertex cells, with point
 /// data `velocity`, `pressure`, `density`, `temperature`, `liquid_fraction`, `phase`, `set`,
-/// `force` and `free_surface`; vectors padded to three components for ParaView.
+/// `force`, `free_surface` and `stress` (`σ_xx, σ_yy, σ_xy`, three components); vectors
+/// padded to three components for ParaView.
 pub fn vtu_text(frame: &ParticleFrame) -> String {
     let n = frame.len();
     let mut xml = String::with_capacity(200 * n + 1024);
@@ -157,6 +161,9 @@ pub fn vtu_text(frame: &ParticleFrame) -> String {
     });
     data_array(&mut xml, "free_surface", "Int32", n, 1, |i, _| {
         u8::from(frame.free_surface[i]).to_string()
+    });
+    data_array(&mut xml, "stress", "Float64", n, 3, |i, c| {
+        format!("{:e}", frame.stress[i][c])
     });
     xml.push_str("      </PointData>\n      <Points>\n");
     data_array(&mut xml, "position", "Float64", n, 3, |i, c| {

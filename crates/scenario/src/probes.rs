@@ -102,6 +102,7 @@ fn extend_thermal(
     f.set.extend(std::iter::repeat_n(set, m));
     let n = f.position.len();
     f.free_surface.resize(n, false);
+    f.stress.resize(n, [0.0; 3]);
     f.force.resize(n, Vector::zeros());
     f.pressure.resize(n, 0.0);
 }
@@ -135,6 +136,7 @@ pub fn frame(sim: &SceneSimulation, layout: &Layout) -> ParticleFrame {
         0,
     );
     let mut set = 1;
+    let mut sigma = Vec::new();
     for (k, w) in sim.walls().iter().enumerate() {
         let m = w.particles.len();
         f.position.extend_from_slice(&w.particles.position);
@@ -160,6 +162,11 @@ pub fn frame(sim: &SceneSimulation, layout: &Layout) -> ParticleFrame {
             .extend(s.masses().iter().zip(s.volumes()).map(|(m, v)| m / v));
         f.force
             .extend_from_slice(sim.structure_forces(i).unwrap_or(&[]));
+        if s.cauchy_stress(&mut sigma) {
+            f.stress.resize(f.position.len() - m, [0.0; 3]);
+            f.stress
+                .extend(sigma.iter().map(|s| [s[(0, 0)], s[(1, 1)], s[(0, 1)]]));
+        }
         let law = sim.structure_material(i).zip(sim.structure_enthalpy(i));
         let t0 = layout
             .body_temperature

@@ -1,6 +1,7 @@
 //! A tiny scene run end to end: every file it promises is written, parses, and agrees with
 //! the run (row and column counts, particle counts, picture size); no temporary file is left.
 
+use floe_scenario::scene::PlateModel;
 use floe_scenario::{Scene, run_scene};
 use std::path::Path;
 
@@ -20,6 +21,8 @@ fn data_array(vtu: &str, name: &str) -> Vec<f64> {
 #[test]
 fn small_scene_writes_parseable_output() {
     let mut scene = Scene::load("small_tank").unwrap();
+    // Elastic, so that the snapshots carry a stress field.
+    scene.plate[0].model = PlateModel::Elastic;
     scene.time.t_end = 0.1;
     scene.time.snapshot_interval = 0.05;
     let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join("run_small_tank");
@@ -87,6 +90,18 @@ fn small_scene_writes_parseable_output() {
             summary.particles.2
         );
         assert_eq!(phase.iter().filter(|&&p| p == 2.0).count(), 3 * 20);
+        // The Cauchy stress: three components, zero off the elastic plate, and nonzero in it
+        // once its forces have been evaluated (after the first step).
+        let stress = data_array(&vtu, "stress");
+        assert_eq!(stress.len(), 3 * n_total);
+        let in_ice = |i: usize| phase[i / 3] == 3.0;
+        assert!((0..stress.len()).all(|i| in_ice(i) || stress[i] == 0.0));
+        if !f.ends_with("00000.vtu") {
+            assert!(
+                (0..stress.len()).any(|i| in_ice(i) && stress[i] != 0.0),
+                "{f}"
+            );
+        }
         // Heat is on: water at 20 °C, ice at −1 °C (it warms by conduction, never above 0).
         let temp = data_array(&vtu, "temperature");
         for (t, p) in temp.iter().zip(&phase) {
