@@ -111,38 +111,23 @@ fn a_broken_down_factor_is_shifted() {
 /// Malformed input is an error, not a panic.
 #[test]
 fn malformed_systems_are_errors() {
-    let mut pcg = Pcg::new(PcgPreconditioner::IncompleteCholesky);
-    let (ptr, idx, val) = (vec![0, 2, 3], vec![1, 0, 1], vec![1.0, 2.0, 3.0]);
-    let csr = SymmetricCsr {
-        ptr: &ptr,
-        idx: &idx,
-        values: &val,
+    let fails = |ptr: &[usize], idx: &[usize], values: &[f64], b: &[f64], n_x: usize| {
+        let csr = SymmetricCsr { ptr, idx, values };
+        let mut x = vec![0.0; n_x];
+        Pcg::default().solve(csr, b, &mut x, 1e-8, 10).is_err()
     };
     // Columns 1, 0 in row 0: not ascending.
-    assert!(
-        pcg.solve(csr, &[1.0, 1.0], &mut [0.0; 2], 1e-8, 10)
-            .is_err()
-    );
-    let (ptr, idx, val) = (vec![0, 1, 2], vec![0, 1], vec![1.0, -1.0]);
-    let csr = SymmetricCsr {
-        ptr: &ptr,
-        idx: &idx,
-        values: &val,
-    };
+    assert!(fails(
+        &[0, 2, 3],
+        &[1, 0, 1],
+        &[1.0, 2.0, 3.0],
+        &[1.0, 1.0],
+        2
+    ));
     // A negative diagonal.
-    assert!(
-        pcg.solve(csr, &[1.0, 1.0], &mut [0.0; 2], 1e-8, 10)
-            .is_err()
-    );
+    assert!(fails(&[0, 1, 2], &[0, 1], &[1.0, -1.0], &[1.0, 1.0], 2));
     // Sizes that disagree.
-    let (ptr, idx, val) = (vec![0, 1], vec![0], vec![1.0]);
-    let csr = SymmetricCsr {
-        ptr: &ptr,
-        idx: &idx,
-        values: &val,
-    };
-    assert!(
-        pcg.solve(csr, &[1.0, 1.0], &mut [0.0; 1], 1e-8, 10)
-            .is_err()
-    );
+    assert!(fails(&[0, 1], &[0], &[1.0], &[1.0, 1.0], 1));
+    // Row pointers past the entries.
+    assert!(fails(&[0, 3], &[0], &[1.0], &[1.0], 1));
 }
