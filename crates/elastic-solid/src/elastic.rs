@@ -210,12 +210,8 @@ pub struct ElasticBody<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> {
     g_ba: Vec<Vector<D>>,
     /// `V⁰_a V⁰_b W_ab / |X_ab|²` per pair entry (hourglass control).
     hourglass_weight: Vec<f64>,
-    /// `w_ab X_ab`, `X_ab = X_b − X_a`, per pair entry (hourglass control).
-    pair_wx: Vec<Vector<D>>,
-    /// `Σ_b g_ab` per particle.
-    g_sum: Vec<Vector<D>>,
-    /// `Σ_b w_ab X_ab` per particle (hourglass control).
-    wx_sum: Vec<Vector<D>>,
+    /// `X_ab = X_b − X_a` per pair entry.
+    pair_x: Vec<Vector<D>>,
     /// `B_a = Σ_b w_ab X_ab ⊗ X_ab` per particle (hourglass control).
     hourglass_moment: Vec<Matrix<D>>,
     correction: Vec<Matrix<D>>,
@@ -325,9 +321,7 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
             g_ab: Vec::new(),
             g_ba: Vec::new(),
             hourglass_weight: Vec::new(),
-            pair_wx: Vec::new(),
-            g_sum: vec![Vector::zeros(); n],
-            wx_sum: vec![Vector::zeros(); n],
+            pair_x: Vec::new(),
             hourglass_moment: vec![Matrix::zeros(); n],
             correction: vec![Matrix::identity(); n],
             detached: vec![false; n],
@@ -594,33 +588,26 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
         }
     }
 
-    /// `g_ab`, `g_ba` and `w_ab X_ab` of every pair entry, their sums per particle and the
-    /// hourglass moments `B_a`, from the current corrections.
+    /// `g_ab`, `g_ba` and `X_ab` of every pair entry and the hourglass moments `B_a`, from
+    /// the current corrections.
     fn pair_gradients(&mut self) {
         let n = self.len();
         let np = self.neighbours.len();
         self.g_ab.resize(np, Vector::zeros());
         self.g_ba.resize(np, Vector::zeros());
-        self.pair_wx.resize(np, Vector::zeros());
-        self.g_sum.resize(n, Vector::zeros());
-        self.wx_sum.resize(n, Vector::zeros());
+        self.pair_x.resize(np, Vector::zeros());
         for a in 0..n {
             let mut moment = Matrix::<D>::zeros();
-            let (mut g_sum, mut wx_sum) = (Vector::<D>::zeros(), Vector::<D>::zeros());
             for k in self.offsets[a]..self.offsets[a + 1] {
                 let b = self.neighbours[k] as usize;
                 let r_ab = self.reference[a] - self.reference[b];
                 let grad_a = r_ab * self.kernel.grad_factor(r_ab.norm()); // ∇⁰_a W_ab
                 self.g_ab[k] = self.correction[a] * grad_a * self.volume0[b];
                 self.g_ba[k] = -(self.correction[b] * grad_a) * self.volume0[a];
-                self.pair_wx[k] = -r_ab * self.hourglass_weight[k];
+                self.pair_x[k] = -r_ab;
                 moment += r_ab * r_ab.transpose() * self.hourglass_weight[k];
-                g_sum += self.g_ab[k];
-                wx_sum += self.pair_wx[k];
             }
             self.hourglass_moment[a] = moment;
-            self.g_sum[a] = g_sum;
-            self.wx_sum[a] = wx_sum;
         }
     }
 
@@ -633,11 +620,7 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
         let kappa = 0.5 * self.params.hourglass * self.model.material().youngs_modulus;
         let (lambda, mu) = (self.lambda, self.mu);
         let (offsets, nbr, g_ab) = (&self.offsets, &self.neighbours, &self.g_ab);
-        let (hw, pair_wx, moment) = (
-            &self.hourglass_weight,
-            &self.pair_wx,
-            &self.hourglass_moment,
-        );
+        let (hw, pair_x, moment) = (&self.hourglass_weight, &self.pair_x, &self.hourglass_moment);
         let (x, v) = (&self.position, &self.velocity);
         let detached = &self.detached;
         let model = &self.model;
@@ -675,7 +658,7 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
                         fdot += (v[b] - v[a]) * g_ab[k].transpose();
                     }
                     if kappa > 0.0 {
-                        c_hg += dx * pair_wx[k].transpose();
+                        c_hg += dx * (pair_x[k] * hw[k]).transpose();
                         s_hg += hw[k] * dx.norm_squared();
                     }
                 }
@@ -751,35 +734,31 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
 
         // Accelerations: m_a a_a = Σ_b (T_a g_ab − T_b g_ba) + hourglass pair terms
         // − κ Σ_b w_ab ([a] ε^a_ab + [b] ε^b_ab) + m_a g + f_a^ext, with
-        // ε^c_ab = F_c X_ab − x_ab and [c] = 1 unless c is detached. The terms of `a`'s own
-        // T_a and F_a come out of the sums: T_a Σ_b g_ab and [a] (F_a Σ_b w_ab X_ab −
-        // Σ_b w_ab x_ab), with the reference sums kept per particle.
-        let (g_ba, g_sum, wx_sum) = (&self.g_ba, &self.g_sum, &self.wx_sum);
+        // ε^c_ab = F_c X_ab − x_ab and [c] = 1 unless c is detached.
+        let g_ba = &self.g_ba;
         let (defgrad, pair_stress) = (&self.defgrad, &self.pair_stress);
         let (mass, external) = (&self.mass, &self.external);
         let gravity = self.params.gravity;
         let pass2 = |(c, acc): (usize, &mut [Vector<D>])| {
             for (l, out) in acc.iter_mut().enumerate() {
                 let a = c * CHUNK + l;
-                let mut f = pair_stress[a] * g_sum[a];
-                // Σ_b w_ab [b] ε^b_ab and Σ_b w_ab x_ab.
-                let (mut eps_b, mut wx_ab) = (Vector::<D>::zeros(), Vector::<D>::zeros());
+                let ta = pair_stress[a];
+                let mut f = Vector::<D>::zeros();
                 for k in offsets[a]..offsets[a + 1] {
                     let b = nbr[k] as usize;
-                    f -= pair_stress[b] * g_ba[k];
+                    f += ta * g_ab[k] - pair_stress[b] * g_ba[k];
                     if kappa > 0.0 {
-                        let w_xab = (x[b] - x[a]) * hw[k];
-                        wx_ab += w_xab;
-                        if !detached[b] {
-                            eps_b += defgrad[b] * pair_wx[k] - w_xab;
+                        let big_x = pair_x[k];
+                        let xab = x[b] - x[a];
+                        let mut eps = Vector::<D>::zeros();
+                        if !detached[a] {
+                            eps += defgrad[a] * big_x - xab;
                         }
+                        if !detached[b] {
+                            eps += defgrad[b] * big_x - xab;
+                        }
+                        f -= eps * (kappa * hw[k]);
                     }
-                }
-                if kappa > 0.0 {
-                    if !detached[a] {
-                        eps_b += defgrad[a] * wx_sum[a] - wx_ab;
-                    }
-                    f -= eps_b * kappa;
                 }
                 *out = (f + external[a]) / mass[a] + gravity;
             }
