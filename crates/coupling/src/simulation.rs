@@ -1435,8 +1435,18 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
         // Stop within a relative 1e-12 of the end (no step of round-off size).
         while self.time < t_end * (1.0 - 1e-12) - f64::MIN_POSITIVE {
             let (mut dt, mut limit) = self.next_dt();
-            if self.time + dt >= t_end {
-                dt = t_end - self.time;
+            let remaining = t_end - self.time;
+            if dt >= remaining {
+                dt = remaining;
+                limit = DtLimit::EndTime;
+            } else if 2.0 * dt > remaining {
+                // The last two steps share what is left, so that neither is much shorter
+                // than the stable step: a step of a small fraction of it kicks the fluid (the
+                // density-invariant part of the PPE source scales as 1/Δt²; measured: the
+                // still seed scene's last step, 2.6e-4 s after steps of 0.01 s, took the
+                // fluid's kinetic energy from 6.5 to 129 J/m and its largest speed from 0.3
+                // to 1.8 m/s).
+                dt = 0.5 * remaining;
                 limit = DtLimit::EndTime;
             }
             let report = self.step_dt(dt, limit)?;

@@ -85,8 +85,8 @@ fn a_failed_step_names_step_time_and_module_and_keeps_the_last_good_state() {
     assert!(matches!(sim.step(), Err(Error::Halted { step: 1, .. })));
 }
 
-/// Counts calls and checks that each report's time is the simulation's.
-struct Count(usize);
+/// Counts calls and checks that each report's time is the simulation's; keeps each step.
+struct Count(usize, Vec<f64>);
 
 impl Observer<CubicSpline<2>, 2> for Count {
     fn observe(
@@ -95,6 +95,7 @@ impl Observer<CubicSpline<2>, 2> for Count {
         report: &StepReport<2>,
     ) -> Result<(), String> {
         self.0 += 1;
+        self.1.push(report.dt);
         if report.time != sim.time() || report.step != sim.steps() {
             return Err(format!(
                 "report at {} s, simulation at {} s",
@@ -107,15 +108,25 @@ impl Observer<CubicSpline<2>, 2> for Count {
 }
 
 /// `run` calls every observer once per step, lands on the end time exactly, and the step
-/// cap bounds `Δt`.
+/// cap bounds `Δt`; the last two steps share what is left, so that no step is shorter than
+/// half the cap (a last step of round-off size would kick the fluid through the 1/Δt² of the
+/// density-invariant source).
 #[test]
 fn run_calls_observers_after_each_step_and_lands_on_the_end_time() {
-    let mut sim = scene(FluidParams::water()).max_dt(2e-3).build().unwrap();
-    let (mut a, mut b) = (Count(0), Count(0));
-    let steps = sim.run(0.011, &mut [&mut a, &mut b]).unwrap();
-    assert_eq!(steps, 6);
-    assert_eq!((a.0, b.0), (6, 6));
-    assert!((sim.time() - 0.011).abs() <= 1e-15);
+    let cap = 2e-3;
+    for (t_end, n) in [(0.011, 6), (0.010_000_1, 6), (0.012, 6)] {
+        let mut sim = scene(FluidParams::water()).max_dt(cap).build().unwrap();
+        let (mut a, mut b) = (Count(0, Vec::new()), Count(0, Vec::new()));
+        let steps = sim.run(t_end, &mut [&mut a, &mut b]).unwrap();
+        assert_eq!(steps, n, "to {t_end} s");
+        assert_eq!((a.0, b.0), (n as usize, n as usize));
+        assert!((sim.time() - t_end).abs() <= 1e-15);
+        assert!(
+            a.1.iter().all(|&dt| dt <= cap && dt >= 0.5 * cap),
+            "to {t_end} s: steps {:?}",
+            a.1
+        );
+    }
 }
 
 /// The fluid side of the interface force: the fluid feels walls and solids through its PPE,
