@@ -15,6 +15,14 @@
 //! `--no-run` analyses what is there and lists what is missing. The study's cost is the sum
 //! of its runs' wall times (`study_run.csv` in each folder).
 //!
+//! What the document says of a run comes from the run's record,
+//! `DOC/seed-study/runs/dx<Δx>_<scene>.toml` (committed with the document): a run's numbers,
+//! its cost and the commit it ran from. Analysing a folder writes its record, unless the
+//! record there reached further; a run whose record reached `--t-end` (or failed) is not run
+//! again: delete its record to run it again. So the study can be grown run by run on machines
+//! that do not keep the folders, and `--no-run` on a clean clone writes the document again
+//! from the records alone.
+//!
 //! Measured per run: wave height and length at the gauges 4–8 m from the paddle (in front of
 //! the plate) against linear theory and the paper; melted mass (kg per metre of flume width)
 //! at 100, 200 and 300 s and its ratio waves/still; where the ice melts (the top layer's share
@@ -35,6 +43,7 @@ use floe::scenario::checkpoint::scene_hash;
 use floe::scenario::output::{ParticleFrame, Phase, png_bytes, write_atomic};
 use floe::scenario::scene::PlateModel;
 use floe::scenario::{Checkpoint, RunOptions, Scene, run_scene_with};
+use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
 use std::fmt::Write as _;
@@ -73,7 +82,15 @@ struct Args {
     /// Analyse the runs that are there; run nothing.
     #[arg(long)]
     no_run: bool,
+    /// Stop running after this many seconds of wall time (a machine or job that is lent for
+    /// a while): the run in progress saves its checkpoint and is recorded as far as it got;
+    /// the next study continues it from its folder, or runs it again where the folder is gone.
+    #[arg(long)]
+    wall_limit: Option<f64>,
 }
+
+/// The failure text of a run stopped by `--wall-limit`: such a run did not fail.
+const STOPPED: &str = "stopped at the study's wall-time limit";
 
 /// Simulated time between checkpoints of a study run (s).
 const CHECKPOINT_INTERVAL: f64 = 10.0;
@@ -88,6 +105,9 @@ const PAPER_RATIO: f64 = 1.78;
 
 fn main() -> Result<(), Failure> {
     let args = Args::parse();
+    let deadline = args
+        .wall_limit
+        .map(|s| Instant::now() + std::time::Duration::from_secs_f64(s.max(0.0)));
     if let Some(n) = args.threads {
         rayon::ThreadPoolBuilder::new()
             .num_threads(n)
@@ -103,12 +123,33 @@ fn main() -> Result<(), Failure> {
             scene.time.checkpoint_interval = CHECKPOINT_INTERVAL;
             scene.validate()?;
             let dir = args.out.join(format!("dx{dx}")).join(&scene.name);
-            if !args.no_run {
-                ensure_run(&scene, &dir)?;
+            let path = args.doc.join(Record::file(&scene));
+            let kept = Record::read(&path, &scene);
+            let done = kept
+                .as_ref()
+                .is_ok_and(|r| !r.failure.is_empty() || r.reached >= args.t_end * (1.0 - 1e-12));
+            if !args.no_run && !done && deadline.is_none_or(|d| Instant::now() < d) {
+                ensure_run(&scene, &dir, deadline)?;
             }
-            match analyse(&scene, &dir, &args.doc) {
-                Ok(r) => runs.push(r),
-                Err(e) => println!("{}: not analysed ({e})", dir.display()),
+            match (analyse(&scene, &dir, &args.doc), kept) {
+                (Ok(fresh), Ok(old)) if old.reached > fresh.reached + 1e-9 => {
+                    println!(
+                        "{}: kept the record {} (it reached {} s, the folder {} s)",
+                        dir.display(),
+                        path.display(),
+                        old.reached,
+                        fresh.reached
+                    );
+                    runs.push(old.result(&scene));
+                }
+                (Ok(fresh), _) => {
+                    fresh.write(&path)?;
+                    runs.push(Record::read(&path, &scene)?.result(&scene));
+                }
+                (Err(_), Ok(old)) => runs.push(old.result(&scene)),
+                (Err(e), Err(r)) => {
+                    println!("{}: not analysed ({e}), and no record ({r})", dir.display())
+                }
             }
         }
     }
@@ -131,7 +172,7 @@ fn reached(scene: &Scene, dir: &Path) -> Result<Option<(f64, bool)>, Failure> {
         return Ok(None);
     }
     if let Ok(summary) = Summary::read(dir) {
-        let failed = !summary.text("failure").is_empty();
+        let failed = !summary.failure().is_empty();
         return Ok(Some((summary.get("simulated_s")?, failed)));
     }
     let checkpoint = dir.join("checkpoint.bin");
@@ -144,7 +185,8 @@ fn reached(scene: &Scene, dir: &Path) -> Result<Option<(f64, bool)>, Failure> {
 /// Runs `scene` into `dir` unless it is already there: continues from the checkpoint of a
 /// run of the same scene that stopped early, starts again otherwise. Adds the wall time to
 /// `study_run.csv`.
-fn ensure_run(scene: &Scene, dir: &Path) -> Result<(), Failure> {
+/// With a `deadline` the run stops there (see `--wall-limit`).
+fn ensure_run(scene: &Scene, dir: &Path, deadline: Option<Instant>) -> Result<(), Failure> {
     let t_end = scene.time.t_end;
     let checkpoint = dir.join("checkpoint.bin");
     let (resume, before) = match reached(scene, dir)? {
@@ -174,6 +216,7 @@ fn ensure_run(scene: &Scene, dir: &Path) -> Result<(), Failure> {
         start,
         before: before.clone(),
         dir: dir.to_path_buf(),
+        deadline,
     };
     let summary = run_scene_with(
         scene,
@@ -187,8 +230,10 @@ fn ensure_run(scene: &Scene, dir: &Path) -> Result<(), Failure> {
     before
         .add(start.elapsed().as_secs_f64(), rayon::current_num_threads())
         .write(dir)?;
-    if let Some(f) = summary.failure {
-        println!("{}: the run failed: {f}", scene.name);
+    match summary.failure {
+        Some(f) if f.contains(STOPPED) => println!("{}: {STOPPED}", scene.name),
+        Some(f) => println!("{}: the run failed: {f}", scene.name),
+        None => {}
     }
     Ok(())
 }
@@ -196,15 +241,20 @@ fn ensure_run(scene: &Scene, dir: &Path) -> Result<(), Failure> {
 /// Prints the simulated and wall time every 10 s of simulated time, and records the wall
 /// time so far in `study_run.csv` (so that a killed run's cost is known to within 10 s of
 /// simulated time when it is continued).
+/// Past its `deadline` it stops the run.
 struct Progress {
     next: f64,
     start: Instant,
     before: StudyRun,
     dir: PathBuf,
+    deadline: Option<Instant>,
 }
 
 impl Observer<SceneKernel, 2> for Progress {
     fn observe(&mut self, sim: &SceneSimulation, _: &StepReport<2>) -> Result<(), String> {
+        if self.deadline.is_some_and(|d| Instant::now() >= d) {
+            return Err(STOPPED.to_string());
+        }
         if sim.time() >= self.next {
             println!(
                 "  t = {:7.2} s, {} steps, {:.0} s of wall time",
@@ -250,6 +300,15 @@ impl Summary {
         self.0.get(key).map_or("", String::as_str)
     }
 
+    /// Why the run ended early: empty for a run that reached its end or was stopped by
+    /// `--wall-limit`.
+    fn failure(&self) -> &str {
+        match self.text("failure") {
+            f if f.contains(STOPPED) => "",
+            f => f,
+        }
+    }
+
     fn get(&self, key: &str) -> Result<f64, Failure> {
         Ok(self
             .0
@@ -265,6 +324,8 @@ struct StudyRun {
     wall_s: f64,
     segments: usize,
     threads: usize,
+    /// `git describe` of the checkout each segment ran from, `+`-joined where they differ.
+    commit: String,
 }
 
 impl StudyRun {
@@ -274,6 +335,10 @@ impl StudyRun {
             wall_s: s.get("wall_s")?,
             segments: s.get("segments")? as usize,
             threads: s.get("threads")? as usize,
+            commit: match s.text("commit") {
+                "" => "unknown".to_string(),
+                c => c.to_string(),
+            },
         })
     }
 
@@ -284,24 +349,47 @@ impl StudyRun {
             wall_s: s.get("wall_s")?,
             segments: 1,
             threads: s.get("threads")? as usize,
+            commit: "unknown".to_string(),
         })
     }
 
+    /// This study run with one more segment of `wall_s` on `threads`, from the checkout's
+    /// commit.
     fn add(self, wall_s: f64, threads: usize) -> Self {
+        let now = checkout_commit();
+        let commit = if self.commit.is_empty() || self.commit == now {
+            now
+        } else if self.commit.ends_with(&format!("+{now}")) {
+            self.commit
+        } else {
+            format!("{}+{now}", self.commit)
+        };
         Self {
             wall_s: self.wall_s + wall_s,
             segments: self.segments + 1,
             threads: self.threads.max(threads),
+            commit,
         }
     }
 
     fn write(&self, dir: &Path) -> Result<(), Failure> {
         let text = format!(
-            "quantity,value\nwall_s,{}\nsegments,{}\nthreads,{}\n",
-            self.wall_s, self.segments, self.threads
+            "quantity,value\nwall_s,{}\nsegments,{}\nthreads,{}\ncommit,{}\n",
+            self.wall_s, self.segments, self.threads, self.commit
         );
         Ok(write_atomic(&dir.join("study_run.csv"), text.as_bytes())?)
     }
+}
+
+/// `git describe --always --dirty` of the working directory's checkout, `unknown` outside one.
+fn checkout_commit() -> String {
+    std::process::Command::new("git")
+        .args(["describe", "--always", "--dirty"])
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .and_then(|o| String::from_utf8(o.stdout).ok())
+        .map_or("unknown".to_string(), |c| c.trim().to_string())
 }
 
 /// A run's `probes.csv`: the header and the rows that parse.
@@ -352,9 +440,129 @@ impl Probes {
     }
 }
 
+/// One run's measured quantities as the repository keeps them, in
+/// `<doc>/seed-study/runs/dx<Δx>_<scene>.toml`: the document is written from these records,
+/// so that a run's folder (snapshots and probes, hundreds of MB at fine Δx) need not outlive
+/// the machine it ran on, and a study can grow run by run over several machines. Numbers are
+/// kept to six significant digits.
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Record {
+    /// [`scene_hash`] of the scene run, in hex: a record of another scene is not used.
+    scene: String,
+    /// `git describe` of the checkout that ran it (`+`-joined over continued segments).
+    commit: String,
+    /// Fluid, wall and ice particles.
+    particles: [usize; 3],
+    steps: f64,
+    /// Simulated time reached (s).
+    reached: f64,
+    /// Wall time over all segments (s) and the most threads a segment had.
+    wall_s: f64,
+    threads: usize,
+    /// The fluid step's share of the wall time.
+    fluid_share: f64,
+    /// The failure that ended the run, empty if none.
+    failure: String,
+    /// `[t0, t1, H, λ]` of the gauges 4–8 m over the window `[t0, t1]`.
+    waves: Vec<[f64; 4]>,
+    /// `[t, melted mass (kg/m)]` at the [`REPORT_TIMES`] reached.
+    melt: Vec<[f64; 2]>,
+    /// `[t, top layer's share, Σ φ m (kg/m)]` at the [`REPORT_TIMES`] with a snapshot.
+    top_share: Vec<[f64; 3]>,
+    /// `[t, melted mass]`, one point per second.
+    melt_series: Vec<[f64; 2]>,
+    /// `[t, drift, heave, pitch (degrees), bend]`, one point per 0.1 s.
+    track: Vec<[f64; 5]>,
+    /// The pictures around the plate at the [`REPORT_TIMES`] (files in the doc folder).
+    pictures: Vec<Picture>,
+}
+
+/// A picture of a [`Record`]: its time (s) and file, relative to the doc folder.
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Picture {
+    t: f64,
+    file: String,
+}
+
+impl Record {
+    /// The record's file for `scene`, relative to the doc folder.
+    fn file(scene: &Scene) -> PathBuf {
+        Path::new("seed-study/runs").join(format!("dx{}_{}.toml", scene.resolution.dx, scene.name))
+    }
+
+    /// The record at `path`, if it is one of `scene`.
+    fn read(path: &Path, scene: &Scene) -> Result<Self, Failure> {
+        let record: Self = toml::from_str(&std::fs::read_to_string(path)?)?;
+        if record.scene != format!("{:016x}", scene_hash(scene)?) {
+            return Err(format!("{} is a record of another scene", path.display()).into());
+        }
+        Ok(record)
+    }
+
+    fn write(&self, path: &Path) -> Result<(), Failure> {
+        if let Some(parent) = path.parent() {
+            std::fs::create_dir_all(parent)?;
+        }
+        Ok(write_atomic(path, toml::to_string(self)?.as_bytes())?)
+    }
+
+    /// Every number to six significant digits.
+    fn rounded(mut self) -> Self {
+        fn r(x: &mut f64) {
+            *x = format!("{x:.5e}").parse().unwrap_or(*x);
+        }
+        for x in [&mut self.steps, &mut self.reached, &mut self.wall_s] {
+            r(x);
+        }
+        r(&mut self.fluid_share);
+        let rows = (self.waves.iter_mut().flatten())
+            .chain(self.melt.iter_mut().flatten())
+            .chain(self.top_share.iter_mut().flatten())
+            .chain(self.melt_series.iter_mut().flatten())
+            .chain(self.track.iter_mut().flatten());
+        rows.for_each(r);
+        self
+    }
+
+    /// The record as the study's result for `scene` (the scene it is a record of).
+    fn result(self, scene: &Scene) -> RunResult {
+        let at = |t: f64| self.melt.iter().find(|m| m[0] == t).map(|m| m[1]);
+        let share = |t: f64| {
+            (self.top_share.iter())
+                .find(|s| s[0] == t)
+                .map(|s| (s[1], s[2]))
+        };
+        RunResult {
+            scene: scene.clone(),
+            commit: self.commit.clone(),
+            particles: self.particles,
+            steps: self.steps,
+            reached: self.reached,
+            wall_s: self.wall_s,
+            threads: self.threads,
+            fluid_share: self.fluid_share,
+            waves: self
+                .waves
+                .iter()
+                .map(|w| ((w[0], w[1]), w[2], w[3]))
+                .collect(),
+            melt: REPORT_TIMES.iter().map(|&t| at(t)).collect(),
+            top_share: REPORT_TIMES.iter().map(|&t| share(t)).collect(),
+            melt_series: self.melt_series.iter().map(|m| (m[0], m[1])).collect(),
+            track: self.track,
+            pictures: self.pictures.into_iter().map(|p| (p.t, p.file)).collect(),
+            failure: self.failure,
+        }
+    }
+}
+
 /// One run's measured quantities.
 struct RunResult {
     scene: Scene,
+    /// `git describe` of the checkout that ran it.
+    commit: String,
     particles: [usize; 3],
     steps: f64,
     reached: f64,
@@ -407,8 +615,8 @@ impl RunResult {
     }
 }
 
-/// Everything measured from the run in `dir`.
-fn analyse(scene: &Scene, dir: &Path, doc: &Path) -> Result<RunResult, Failure> {
+/// Everything measured from the run in `dir`, as its record.
+fn analyse(scene: &Scene, dir: &Path, doc: &Path) -> Result<Record, Failure> {
     if reached(scene, dir)?.is_none() {
         return Err("no run of this scene".into());
     }
@@ -452,7 +660,7 @@ fn analyse(scene: &Scene, dir: &Path, doc: &Path) -> Result<RunResult, Failure> 
     };
     let melt_series = decimate(&["melted_mass"], 1.0)?
         .into_iter()
-        .map(|r| (r[0], r[1]))
+        .map(|r| [r[0], r[1]])
         .collect();
     let track = decimate(
         &["plate0_dx", "plate0_dy", "plate0_angle", "plate0_bend"],
@@ -483,8 +691,9 @@ fn analyse(scene: &Scene, dir: &Path, doc: &Path) -> Result<RunResult, Failure> 
         write_atomic(&doc.join(&name), &plate_picture(&frame, scene)?)?;
         pictures.push((*ts, name));
     }
-    Ok(RunResult {
-        scene: scene.clone(),
+    Ok(Record {
+        scene: format!("{:016x}", scene_hash(scene)?),
+        commit: cost.commit,
         particles: [
             summary.get("fluid_particles")? as usize,
             summary.get("wall_particles")? as usize,
@@ -495,14 +704,26 @@ fn analyse(scene: &Scene, dir: &Path, doc: &Path) -> Result<RunResult, Failure> 
         wall_s: cost.wall_s,
         threads: cost.threads,
         fluid_share: summary.get("fluid_s")? / summary.get("wall_s")?,
-        failure: summary.text("failure").to_string(),
-        waves,
-        melt,
-        top_share,
+        failure: summary.failure().to_string(),
+        waves: waves.iter().map(|&((a, b), h, l)| [a, b, h, l]).collect(),
+        melt: REPORT_TIMES
+            .iter()
+            .zip(&melt)
+            .filter_map(|(&t, m)| Some([t, (*m)?]))
+            .collect(),
+        top_share: REPORT_TIMES
+            .iter()
+            .zip(&top_share)
+            .filter_map(|(&t, s)| s.map(|(a, b)| [t, a, b]))
+            .collect(),
         melt_series,
         track,
-        pictures,
-    })
+        pictures: pictures
+            .into_iter()
+            .map(|(t, file)| Picture { t, file })
+            .collect(),
+    }
+    .rounded())
 }
 
 /// `(time, file)` of the snapshots in `dir/particles.pvd` (files relative to `dir`).
@@ -931,13 +1152,13 @@ fn write_doc(args: &Args, runs: &[RunResult]) -> Result<(), Failure> {
     writeln!(w, "## Runs and their cost\n")?;
     writeln!(
         w,
-        "| case | Δx (m) | fluid / wall / ice particles | steps | reached (s) | wall time | threads | µs per particle-step | fluid share |"
+        "| case | Δx (m) | fluid / wall / ice particles | steps | reached (s) | wall time | threads | µs per particle-step | fluid share | commit |"
     )?;
-    writeln!(w, "|---|---|---|---|---|---|---|---|---|")?;
+    writeln!(w, "|---|---|---|---|---|---|---|---|---|---|")?;
     for r in runs {
         writeln!(
             w,
-            "| {} | {} | {} / {} / {} | {} | {:.1}{} | {:.0} s ({:.1} h) | {} | {:.2} | {:.0}% |",
+            "| {} | {} | {} / {} / {} | {} | {:.1}{} | {:.0} s ({:.1} h) | {} | {:.2} | {:.0}% | {} |",
             r.label(),
             r.dx(),
             r.particles[0],
@@ -954,7 +1175,8 @@ fn write_doc(args: &Args, runs: &[RunResult]) -> Result<(), Failure> {
             r.wall_s / 3600.0,
             r.threads,
             r.cost(),
-            100.0 * r.fluid_share
+            100.0 * r.fluid_share,
+            r.commit
         )?;
     }
     writeln!(
