@@ -6,6 +6,7 @@
 //! cargo run --release --example seed_study -- [--dx 0.08,0.04,0.02] [--t-end 300]
 //!     [--scenes seed_wave_ice,seed_still_water,seed_wave_rigid_ice,seed_still_rigid_ice]
 //!     [--out out/seed-study] [--doc docs/validation] [--threads N] [--no-run]
+//!     [--wall-limit SECONDS]
 //! ```
 //!
 //! Every run lives in `OUT/dx<Δx>/<scene>/` (a `floe run` folder). A run that has reached
