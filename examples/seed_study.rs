@@ -1364,8 +1364,9 @@ fn plate_section(w: &mut String, runs: &[RunResult]) -> Result<(), Failure> {
     writeln!(w, "\n## Plate motion\n")?;
     writeln!(
         w,
-        "The plate floats free (PHYSICS.md §6: the paper does not say how it is held), so the \
-         waves push it towards the beach. Heave and pitch are standard deviations over the last \
+        "With waves the plate is on its weak surge mooring (above), which holds its drift \
+         towards the beach; in still water it floats free, and what moves it there is the \
+         water's spurious motion (issue 3). Heave and pitch are standard deviations over the last \
          30 s (the mean heave is the plate's mean level against its start; it is submerged when \
          it has sunk by more than its 4.15 cm freeboard); bending is the largest distance of an ice particle from the plate's best rigid \
          motion over the run (round-off for rigid ice).\n\n![plate motion](seed_study_plate.png)\n"
@@ -1531,8 +1532,13 @@ fn convergence_section(w: &mut String, runs: &[RunResult]) -> Result<(), Failure
         .collect();
     writeln!(w, "| case | quantity | {} |", head.join(" | "))?;
     writeln!(w, "|---|---|{}", "---|".repeat(dxs.len()))?;
-    let mut names: Vec<&str> = runs.iter().map(|r| r.scene.name.as_str()).collect();
-    names.dedup();
+    // Each scene once, in the order of its first run (runs are ordered by Δx, then scene).
+    let mut names: Vec<&str> = Vec::new();
+    for r in runs {
+        if !names.contains(&r.scene.name.as_str()) {
+            names.push(&r.scene.name);
+        }
+    }
     type Quantity = (&'static str, fn(&RunResult) -> Option<f64>, usize);
     let quantities: [Quantity; 6] = [
         ("H over 6–12 s (m)", |r| r.waves.first().map(|w| w.1), 3),
