@@ -212,10 +212,12 @@ fn ensure_run(scene: &Scene, dir: &Path, deadline: Option<Instant>) -> Result<()
         scene.resolution.dx
     );
     let start = Instant::now();
+    let commit = checkout_commit();
     let mut progress = Progress {
         next: 0.0,
         start,
         before: before.clone(),
+        commit: commit.clone(),
         dir: dir.to_path_buf(),
         deadline,
     };
@@ -229,7 +231,11 @@ fn ensure_run(scene: &Scene, dir: &Path, deadline: Option<Instant>) -> Result<()
         &mut [&mut progress],
     )?;
     before
-        .add(start.elapsed().as_secs_f64(), rayon::current_num_threads())
+        .add(
+            start.elapsed().as_secs_f64(),
+            rayon::current_num_threads(),
+            &commit,
+        )
         .write(dir)?;
     match summary.failure {
         Some(f) if f.contains(STOPPED) => println!("{}: {STOPPED}", scene.name),
@@ -247,6 +253,8 @@ struct Progress {
     next: f64,
     start: Instant,
     before: StudyRun,
+    /// The checkout's commit ([`checkout_commit`]).
+    commit: String,
     dir: PathBuf,
     deadline: Option<Instant>,
 }
@@ -268,6 +276,7 @@ impl Observer<SceneKernel, 2> for Progress {
                 .add(
                     self.start.elapsed().as_secs_f64(),
                     rayon::current_num_threads(),
+                    &self.commit,
                 )
                 .write(&self.dir)
                 .map_err(|e| e.to_string())?;
@@ -354,12 +363,11 @@ impl StudyRun {
         })
     }
 
-    /// This study run with one more segment of `wall_s` on `threads`, from the checkout's
-    /// commit.
-    fn add(self, wall_s: f64, threads: usize) -> Self {
-        let now = checkout_commit();
+    /// This study run with one more segment of `wall_s` on `threads`, run from commit
+    /// `now`.
+    fn add(self, wall_s: f64, threads: usize, now: &str) -> Self {
         let commit = if self.commit.is_empty() || self.commit == now {
-            now
+            now.to_string()
         } else if self.commit.ends_with(&format!("+{now}")) {
             self.commit
         } else {
@@ -514,10 +522,14 @@ impl Record {
         fn r(x: &mut f64) {
             *x = format!("{x:.5e}").parse().unwrap_or(*x);
         }
-        for x in [&mut self.steps, &mut self.reached, &mut self.wall_s] {
+        for x in [
+            &mut self.steps,
+            &mut self.reached,
+            &mut self.wall_s,
+            &mut self.fluid_share,
+        ] {
             r(x);
         }
-        r(&mut self.fluid_share);
         let rows = (self.waves.iter_mut().flatten())
             .chain(self.melt.iter_mut().flatten())
             .chain(self.top_share.iter_mut().flatten())
