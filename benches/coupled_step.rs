@@ -54,7 +54,6 @@ fn isph_step(
         particles: walls,
         acceleration: None,
         pressure,
-        lead_time: 0.0,
     }];
     isph.step(fluid, &mut bounds, dt).expect("stable step")
 }

@@ -136,7 +136,6 @@ fn step(s: &mut Scene, wall_pressure: &mut [f64]) -> StepReport {
         particles: &s.walls,
         acceleration: None,
         pressure: wall_pressure,
-        lead_time: 0.0,
     }];
     let report = s
         .isph

@@ -2,21 +2,9 @@
 //! validation study).
 
 use crate::{CouplingIterations, Observer, Result, Simulation, SimulationBuilder, StepReport};
-use floe_elastic::{Constraint, HarmonicTranslation, RigidBody};
+use floe_elastic::{Constraint, RigidBody};
 use floe_isph::{ArtificialViscosity, ConjugateGradient, Fluid, FluidParams, Isph};
-use floe_kernel::{
-    CellGrid, CubicSpline, Kernel, NeighbourList, ParticleSet, Periodicity, Vector, lattice,
-};
-
-/// A tank swaying horizontally as `x(t) = A (1 − cos ωt)`: at rest at t = 0, its speed
-/// `A ω sin ωt` ([`HarmonicTranslation`] with phase −π/2).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Sway {
-    /// Amplitude `A` (m).
-    pub amplitude: f64,
-    /// Angular frequency `ω` (rad/s).
-    pub omega: f64,
-}
+use floe_kernel::{CubicSpline, Kernel, ParticleSet, Periodicity, Vector, lattice};
 
 /// A 2-D rigid box floating in a tank at rest (issue 6, "floating box at rest").
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -41,11 +29,6 @@ pub struct FloatingBox {
     pub relaxation: f64,
     /// Most coupling iterations per step ([`CouplingIterations`]; 1: explicit coupling).
     pub coupling_iterations: usize,
-    /// The tank's horizontal motion, walls and floor together (`None`: at rest).
-    pub sway: Option<Sway>,
-    /// Height of a lid that closes the tank (three wall layers above it; a multiple of the
-    /// spacing). `None`: an open tank, its walls up to `depth + box height + 4 Δx`.
-    pub lid: Option<f64>,
 }
 
 /// One sample of a [`FloatingBox`] run.
@@ -73,14 +56,6 @@ pub struct BoxSample {
     /// Coupling iterations of the step and the last one's relative velocity residual
     /// ([`StepReport::coupling_iterations`], [`StepReport::coupling_residual`]).
     pub coupling: (usize, f64),
-    /// Closest approach of particles of two bodies, over the spacing and capped at 1 (on
-    /// the lattice they start one spacing apart): a fluid particle to a wall particle, a
-    /// fluid particle to a box particle, a box particle to a wall particle. Below ½ a
-    /// particle has entered the other body (issue 6, "no particle penetration into
-    /// solids").
-    pub gaps: Gaps,
-    /// Height of the highest fluid particle centre (m).
-    pub crest: f64,
 }
 
 /// Result of [`floating_box`].
@@ -96,55 +71,12 @@ pub struct FloatingBoxRun {
     pub wall_seconds: f64,
 }
 
-/// The closest approaches of a [`BoxSample`], each over the spacing and capped at 1.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Gaps {
-    /// A fluid particle to a wall particle.
-    pub fluid_wall: f64,
-    /// A fluid particle to a box particle.
-    pub fluid_box: f64,
-    /// A box particle to a wall particle.
-    pub box_wall: f64,
-}
-
-impl Gaps {
-    /// The smallest of the three.
-    pub fn min(&self) -> f64 {
-        self.fluid_wall.min(self.fluid_box).min(self.box_wall)
-    }
-}
-
 struct Recorder {
     dx: f64,
     centre_x: f64,
     half_width: f64,
     weight: f64,
     samples: Vec<BoxSample>,
-    /// Cells of one spacing over the solid particles, and their fluid and box neighbours
-    /// ([`closest_approach`]).
-    grid: CellGrid<2>,
-    near: NeighbourList,
-}
-
-/// The smallest distance over `dx` (capped at 1) from a particle of `targets` to one of
-/// `sources`, through `grid` (cells of one spacing, built here over `sources`).
-fn closest_approach(
-    grid: &mut CellGrid<2>,
-    near: &mut NeighbourList,
-    sources: &[Vector<2>],
-    targets: &[Vector<2>],
-    dx: f64,
-) -> std::result::Result<f64, String> {
-    grid.build(sources).map_err(|e| e.to_string())?;
-    grid.neighbours_of(targets, near)
-        .map_err(|e| e.to_string())?;
-    let mut closest = 1.0f64;
-    for (i, x) in targets.iter().enumerate() {
-        for &j in near.neighbours(i) {
-            closest = closest.min((x - sources[j as usize]).norm() / dx);
-        }
-    }
-    Ok(closest)
 }
 
 impl<K: Kernel<2>> Observer<K, 2> for Recorder {
@@ -178,19 +110,6 @@ impl<K: Kernel<2>> Observer<K, 2> for Recorder {
             .map(|f| f.norm())
             .sum();
         let residual = (report.force_on_structures + report.force_on_fluid).norm();
-        let walls: Vec<Vector<2>> = sim
-            .walls()
-            .iter()
-            .flat_map(|w| w.particles.position.iter().copied())
-            .collect();
-        let mut gap = |sources: &[Vector<2>], targets: &[Vector<2>]| {
-            closest_approach(&mut self.grid, &mut self.near, sources, targets, self.dx)
-        };
-        let gaps = Gaps {
-            fluid_wall: gap(&walls, x)?,
-            fluid_box: gap(body.positions(), x)?,
-            box_wall: gap(&walls, body.positions())?,
-        };
         self.samples.push(BoxSample {
             t: report.time,
             draft: level - bottom,
@@ -210,8 +129,6 @@ impl<K: Kernel<2>> Observer<K, 2> for Recorder {
                 .fold(0.0, f64::max),
             newton_residual: if scale > 0.0 { residual / scale } else { 0.0 },
             coupling: (report.coupling_iterations, report.coupling_residual),
-            gaps,
-            crest: x.iter().map(|p| p[1]).fold(f64::NEG_INFINITY, f64::max),
         });
         Ok(())
     }
@@ -301,8 +218,7 @@ fn structure_error(index: usize) -> impl Fn(floe_elastic::Error) -> crate::Error
 }
 
 /// Runs the floating box: a tank `tank_width` wide with `depth` of water (three wall
-/// layers; closed by a lid if `lid`; at rest, or swaying as `sway` — a sloshing tank), the
-/// box centred, released at rest at `initial_draft`, water at rest with the
+/// layers), the box centred, released at rest at `initial_draft`, water at rest with the
 /// artificial viscosity of [`ArtificialViscosity::for_depth`] (free-surface stability),
 /// M4 kernel `h = 1.3 Δx`, `ConjugateGradient::default()` pressure solve.
 ///
@@ -323,20 +239,14 @@ pub fn floating_box(case: &FloatingBox) -> Result<FloatingBoxRun> {
         value,
         rule: "the floating-box scene could not be built from this value",
     };
-    let top = case.lid.unwrap_or(case.depth + bh + 4.0 * dx);
-    let mut tank = water_tank(case.tank_width, case.depth, top, dx, true, in_box)?;
-    if let Some(lid) = case.lid {
-        let t = 3.0 * dx;
-        let cover = lattice::fill_box(
-            Vector::<2>::new(-t, lid),
-            Vector::<2>::new(case.tank_width + t, lid + t),
-            dx,
-        )
-        .map_err(|_| bad("lid", lid))?;
-        let mut points = tank.walls.position.clone();
-        points.extend(cover);
-        tank.walls = ParticleSet::from_lattice(points, dx, rho).map_err(|_| bad("lid", lid))?;
-    }
+    let tank = water_tank(
+        case.tank_width,
+        case.depth,
+        case.depth + bh + 4.0 * dx,
+        dx,
+        true,
+        in_box,
+    )?;
     let box_points = lattice::fill_box(
         Vector::<2>::new(cx - 0.5 * bw, bottom),
         Vector::<2>::new(cx + 0.5 * bw, bottom + bh),
@@ -355,19 +265,8 @@ pub fn floating_box(case: &FloatingBox) -> Result<FloatingBoxRun> {
     let body = RigidBody::from_lattice(box_points, dx, density, constraint, g)
         .map_err(structure_error(0))?;
     let weight = body.mass() * g.norm();
-    let builder = SimulationBuilder::new(tank.isph, tank.fluid);
-    let builder = match case.sway {
-        None => builder.wall(tank.walls),
-        Some(sway) => builder.moving_wall(
-            tank.walls,
-            Box::new(HarmonicTranslation {
-                amplitude: Vector::<2>::new(sway.amplitude, 0.0),
-                omega: sway.omega,
-                phase: -std::f64::consts::FRAC_PI_2,
-            }),
-        ),
-    };
-    let mut sim = builder
+    let mut sim = SimulationBuilder::new(tank.isph, tank.fluid)
+        .wall(tank.walls)
         .structure(Box::new(body))
         .force_relaxation(case.relaxation)
         .coupling_iterations(CouplingIterations {
@@ -381,8 +280,6 @@ pub fn floating_box(case: &FloatingBox) -> Result<FloatingBoxRun> {
         half_width: 0.5 * bw,
         weight,
         samples: Vec::new(),
-        grid: CellGrid::new(dx, Periodicity::none()).map_err(|_| bad("n_depth", dx))?,
-        near: NeighbourList::new(),
     };
     sim.run(case.t_end, &mut [&mut rec])?;
     Ok(FloatingBoxRun {
@@ -391,46 +288,6 @@ pub fn floating_box(case: &FloatingBox) -> Result<FloatingBoxRun> {
         particles: (n_fluid, n_box),
         wall_seconds: start.elapsed().as_secs_f64(),
     })
-}
-
-/// Angular frequency of a tank's first sloshing mode, `ω₁ = √(g k tanh k d)` with
-/// `k = π / W` (linear theory: the standing wave of wavelength `2W`).
-///
-/// ```
-/// let w = floe_coupling::cases::first_sloshing_frequency(0.6, 0.15, 9.81);
-/// assert!((w - 5.806).abs() < 1e-3);
-/// ```
-pub fn first_sloshing_frequency(width: f64, depth: f64, g: f64) -> f64 {
-    let k = std::f64::consts::PI / width;
-    (g * k * (k * depth).tanh()).sqrt()
-}
-
-/// The violent-sloshing tank with a floating rigid plate of issue 6 ("stability on hard
-/// cases"), as a [`FloatingBox`]: a closed tank 0.6 m wide with 0.15 m of water and a lid
-/// at 0.4 m (rounded to the lattice), `n_depth` particles over the depth, swayed at the
-/// first mode's frequency [`first_sloshing_frequency`] with amplitude `amplitude` for
-/// `periods` periods; a free plate 0.24 m × 0.06 m of 0.8 the water's density, released at
-/// its Archimedes draft (0.048 m, rounded to the lattice), strongly coupled (up to 30
-/// coupling iterations a step: the plate is lighter than the water it moves). Resonant forcing makes the sloshing grow until its
-/// waves break and hit the lid; the plate rides them and may strike the walls.
-pub fn sloshing_tank(n_depth: usize, amplitude: f64, periods: f64) -> FloatingBox {
-    let (width, depth, size, ratio) = (0.6, 0.15, (0.24, 0.06), 0.8);
-    let dx = depth / n_depth as f64;
-    let omega = first_sloshing_frequency(width, depth, 9.81);
-    FloatingBox {
-        tank_width: width,
-        depth,
-        size,
-        density_ratio: ratio,
-        initial_draft: (ratio * size.1 / dx).round() * dx,
-        n_depth,
-        t_end: periods * std::f64::consts::TAU / omega,
-        free: true,
-        relaxation: 1.0,
-        coupling_iterations: 30,
-        sway: Some(Sway { amplitude, omega }),
-        lid: Some((0.4 / dx).round() * dx),
-    }
 }
 
 /// The hydrostatic plate of O'Connor & Rogers (2021, "A fluid–structure interaction model

@@ -734,8 +734,7 @@ struct Exchange<const D: usize> {
 /// 0. moving wall sets are moved to `t + Δt` ([`SimulationBuilder::moving_wall`]);
 /// 1. each structure is handed to the fluid as a moving [`Boundary`]: its current positions
 ///    and velocities (and, if [`SimulationBuilder::boundary_acceleration`] is on, its
-///    acceleration `(vⁿ − vⁿ⁻¹)/Δtⁿ⁻¹` of the last step), with `lead_time = Δt` so that the
-///    fluid's no-penetration safeguard keeps clear of where it will be after step 4;
+///    acceleration `(vⁿ − vⁿ⁻¹)/Δtⁿ⁻¹` of the last step);
 /// 2. the fluid step [`Isph::step`] (neighbours, predictor, PPE over fluid, walls and
 ///    solids, corrector, shifting; the fluid writes each boundary particle's pressure `P_a`);
 /// 3. interface forces on the solid particles: pressure ([`interface_pressure_force`],
@@ -1172,7 +1171,6 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
                     particles: &w.particles,
                     acceleration: w.motion.as_ref().map(|m| m.acceleration.as_slice()),
                     pressure: &mut w.pressure,
-                    lead_time: 0.0,
                 });
             }
             for s in &mut self.solids {
@@ -1180,7 +1178,6 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
                     particles: &s.view,
                     acceleration: with_accel.then_some(s.acceleration.as_slice()),
                     pressure: &mut s.pressure,
-                    lead_time: dt,
                 });
             }
             self.isph

@@ -112,7 +112,6 @@ fn run_to<const D: usize>(
                     particles: w,
                     acceleration: None,
                     pressure: &mut wall_pressure,
-                    lead_time: 0.0,
                 }];
                 isph.step(fluid, &mut b, dt)?;
             }

@@ -46,7 +46,7 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
     /// let mut wall_pressure = vec![0.0; walls.len()];
     /// let mut step = |isph: &mut floe_isph::Isph<_, 2>, fluid: &mut floe_isph::Fluid<2>| {
     ///     let dt = isph.stable_dt(fluid);
-    ///     let mut b = [Boundary { particles: &walls, acceleration: None, pressure: &mut wall_pressure, lead_time: 0.0 }];
+    ///     let mut b = [Boundary { particles: &walls, acceleration: None, pressure: &mut wall_pressure }];
     ///     isph.step(fluid, &mut b, dt).unwrap();
     /// };
     /// step(&mut isph, &mut fluid);
