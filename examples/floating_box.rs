@@ -41,6 +41,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         free: true,
         relaxation,
         coupling_iterations,
+        sway: None,
+        lid: None,
     };
     let run = floating_box(&case)?;
     let settled = |f: fn(&floe::coupling::cases::BoxSample) -> f64| {

@@ -1,20 +1,23 @@
 //! The hydrostatic plate of O'Connor & Rogers (2021): a 2 m water column on an elastic plate
 //! 1 m × 0.05 m clamped at both ends (ρ_s = 2700 kg/m³, E = 67.5 GPa, ν = 0.3), at several
-//! resolutions; mid-span deflection averaged over t ∈ [0.25, 0.5] s against plate theory
-//! (−7.06·10⁻⁵ m).
+//! resolutions; mid-span deflection averaged over t ∈ [0.25, 0.5] s (a time mean over the
+//! solid's sub-steps) against plate theory (−7.06·10⁻⁵ m) and against the same plate relaxed
+//! dry under the same load.
 //!
 //! ```text
 //! cargo run --release --example hydrostatic_plate -- [N_THICK=3,4,6] [RELAXATION=0.2] [T_END=0.5] [OUT_DIR] [ITERATIONS=1]
 //! ```
 //! `N_THICK` is a comma-separated list of particles through the plate. Writes
-//! `deflection_<n>.csv` (t, mid-span deflection, interface force over the column's weight,
-//! solid sub-steps) per resolution and `summary.csv` (resolution, mean deflection, error,
-//! particles, steps, wall time). Without relaxation (`RELAXATION=1`) the explicit coupling
-//! blows up at 3 particles across (t ≈ 0.4 s).
+//! `deflection_<n>.csv` (t, mid-span deflection at the step's end and its mean over the
+//! step's solid sub-steps, interface force over the column's weight, solid sub-steps) per
+//! resolution and `summary.csv` (resolution, mean deflection, error, the dry plate's
+//! deflection and the coupled run's difference from it, particles, steps, wall time).
+//! Without relaxation (`RELAXATION=1`) the explicit coupling blows up at 3 particles across
+//! (t ≈ 0.4 s).
 
 mod common;
 
-use floe::coupling::cases::{HydrostaticPlate, hydrostatic_plate};
+use floe::coupling::cases::{HydrostaticPlate, dry_plate_deflection, hydrostatic_plate};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let list: String = common::arg(0, "N_THICK", "3,4,6".to_string())?;
@@ -34,29 +37,34 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         })?;
         let mean = run.mean_deflection(0.25, 0.5);
         let error = mean / theory - 1.0;
+        let dry = dry_plate_deflection(n_thick)?;
         println!(
             "{n_thick} across (Δx = {:.4} m, {} fluid, {} plate particles): mean deflection \
-             {mean:.4e} m vs {theory:.4e} m ({:+.2}%), {} steps, {:.1} s",
+             {mean:.4e} m vs {theory:.4e} m ({:+.2}%), dry plate {dry:.4e} m ({:+.2}% from \
+             theory; coupled vs dry {:+.2}%), {} steps, {:.1} s",
             run.dx,
             run.particles.0,
             run.particles.1,
             100.0 * error,
+            100.0 * (dry / theory - 1.0),
+            100.0 * (mean / dry - 1.0),
             run.samples.len(),
             run.wall_seconds
         );
         common::write_csv(
             &out.join(format!("deflection_{n_thick}.csv")),
-            "t,deflection,force_over_weight,substeps",
+            "t,deflection,step_mean_deflection,force_over_weight,substeps",
             run.samples.iter().map(|s| {
                 format!(
-                    "{:.6},{:.6e},{:.6},{}",
-                    s.t, s.deflection, s.force_over_weight, s.substeps
+                    "{:.6},{:.6e},{:.6e},{:.6},{}",
+                    s.t, s.deflection, s.step_mean_deflection, s.force_over_weight, s.substeps
                 )
             }),
         )?;
         summary.push(format!(
-            "{n_thick},{:.5},{relaxation},{mean:.6e},{theory:.6e},{error:.5},{},{},{},{:.2}",
+            "{n_thick},{:.5},{relaxation},{mean:.6e},{theory:.6e},{error:.5},{dry:.6e},{:.5},{},{},{},{:.2}",
             run.dx,
+            mean / dry - 1.0,
             run.particles.0,
             run.particles.1,
             run.samples.len(),
@@ -65,7 +73,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     common::write_csv(
         &out.join("summary.csv"),
-        "n_thick,dx,relaxation,mean_deflection,theory,relative_error,fluid_particles,plate_particles,steps,wall_s",
+        "n_thick,dx,relaxation,mean_deflection,theory,relative_error,dry_deflection,coupled_vs_dry,fluid_particles,plate_particles,steps,wall_s",
         summary,
     )?;
     Ok(())

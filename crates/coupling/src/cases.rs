@@ -2,9 +2,28 @@
 //! validation study).
 
 use crate::{CouplingIterations, Observer, Result, Simulation, SimulationBuilder, StepReport};
-use floe_elastic::{Constraint, RigidBody};
+use floe_elastic::{
+    Constraint, ElasticBody, ElasticParams, HarmonicTranslation, Material, RigidBody,
+    SaintVenantKirchhoff, Structure,
+};
 use floe_isph::{ArtificialViscosity, ConjugateGradient, Fluid, FluidParams, Isph};
-use floe_kernel::{CubicSpline, Kernel, ParticleSet, Periodicity, Vector, lattice};
+use floe_kernel::{
+    CellGrid, CubicSpline, Kernel, NeighbourList, ParticleSet, Periodicity, Vector, lattice,
+};
+use std::sync::{Arc, Mutex};
+use time_mean::{DeflectionIntegral, TimeMeanDeflection, mean_vertical_displacement};
+
+mod time_mean;
+
+/// A tank swaying horizontally as `x(t) = A (1 − cos ωt)`: at rest at t = 0, its speed
+/// `A ω sin ωt` ([`HarmonicTranslation`] with phase −π/2).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sway {
+    /// Amplitude `A` (m).
+    pub amplitude: f64,
+    /// Angular frequency `ω` (rad/s).
+    pub omega: f64,
+}
 
 /// A 2-D rigid box floating in a tank at rest (issue 6, "floating box at rest").
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -29,6 +48,11 @@ pub struct FloatingBox {
     pub relaxation: f64,
     /// Most coupling iterations per step ([`CouplingIterations`]; 1: explicit coupling).
     pub coupling_iterations: usize,
+    /// The tank's horizontal motion, walls and floor together (`None`: at rest).
+    pub sway: Option<Sway>,
+    /// Height of a lid that closes the tank (three wall layers above it; a multiple of the
+    /// spacing). `None`: an open tank, its walls up to `depth + box height + 4 Δx`.
+    pub lid: Option<f64>,
 }
 
 /// One sample of a [`FloatingBox`] run.
@@ -56,6 +80,14 @@ pub struct BoxSample {
     /// Coupling iterations of the step and the last one's relative velocity residual
     /// ([`StepReport::coupling_iterations`], [`StepReport::coupling_residual`]).
     pub coupling: (usize, f64),
+    /// Closest approach of particles of two bodies, over the spacing and capped at 1 (on
+    /// the lattice they start one spacing apart): a fluid particle to a wall particle, a
+    /// fluid particle to a box particle, a box particle to a wall particle. Below ½ a
+    /// particle has entered the other body (issue 6, "no particle penetration into
+    /// solids").
+    pub gaps: Gaps,
+    /// Height of the highest fluid particle centre (m).
+    pub crest: f64,
 }
 
 /// Result of [`floating_box`].
@@ -71,12 +103,55 @@ pub struct FloatingBoxRun {
     pub wall_seconds: f64,
 }
 
+/// The closest approaches of a [`BoxSample`], each over the spacing and capped at 1.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Gaps {
+    /// A fluid particle to a wall particle.
+    pub fluid_wall: f64,
+    /// A fluid particle to a box particle.
+    pub fluid_box: f64,
+    /// A box particle to a wall particle.
+    pub box_wall: f64,
+}
+
+impl Gaps {
+    /// The smallest of the three.
+    pub fn min(&self) -> f64 {
+        self.fluid_wall.min(self.fluid_box).min(self.box_wall)
+    }
+}
+
 struct Recorder {
     dx: f64,
     centre_x: f64,
     half_width: f64,
     weight: f64,
     samples: Vec<BoxSample>,
+    /// Cells of one spacing over the solid particles, and their fluid and box neighbours
+    /// ([`closest_approach`]).
+    grid: CellGrid<2>,
+    near: NeighbourList,
+}
+
+/// The smallest distance over `dx` (capped at 1) from a particle of `targets` to one of
+/// `sources`, through `grid` (cells of one spacing, built here over `sources`).
+fn closest_approach(
+    grid: &mut CellGrid<2>,
+    near: &mut NeighbourList,
+    sources: &[Vector<2>],
+    targets: &[Vector<2>],
+    dx: f64,
+) -> std::result::Result<f64, String> {
+    grid.build(sources).map_err(|e| e.to_string())?;
+    grid.neighbours_of(targets, near)
+        .map_err(|e| e.to_string())?;
+    let mut closest = 1.0f64;
+    for (i, x) in targets.iter().enumerate() {
+        for &j in near.neighbours(i) {
+            closest = closest.min((x - sources[j as usize]).norm() / dx);
+        }
+    }
+    Ok(closest)
 }
 
 impl<K: Kernel<2>> Observer<K, 2> for Recorder {
@@ -110,6 +185,19 @@ impl<K: Kernel<2>> Observer<K, 2> for Recorder {
             .map(|f| f.norm())
             .sum();
         let residual = (report.force_on_structures + report.force_on_fluid).norm();
+        let walls: Vec<Vector<2>> = sim
+            .walls()
+            .iter()
+            .flat_map(|w| w.particles.position.iter().copied())
+            .collect();
+        let mut gap = |sources: &[Vector<2>], targets: &[Vector<2>]| {
+            closest_approach(&mut self.grid, &mut self.near, sources, targets, self.dx)
+        };
+        let gaps = Gaps {
+            fluid_wall: gap(&walls, x)?,
+            fluid_box: gap(body.positions(), x)?,
+            box_wall: gap(&walls, body.positions())?,
+        };
         self.samples.push(BoxSample {
             t: report.time,
             draft: level - bottom,
@@ -129,6 +217,8 @@ impl<K: Kernel<2>> Observer<K, 2> for Recorder {
                 .fold(0.0, f64::max),
             newton_residual: if scale > 0.0 { residual / scale } else { 0.0 },
             coupling: (report.coupling_iterations, report.coupling_residual),
+            gaps,
+            crest: x.iter().map(|p| p[1]).fold(f64::NEG_INFINITY, f64::max),
         });
         Ok(())
     }
@@ -218,7 +308,8 @@ fn structure_error(index: usize) -> impl Fn(floe_elastic::Error) -> crate::Error
 }
 
 /// Runs the floating box: a tank `tank_width` wide with `depth` of water (three wall
-/// layers), the box centred, released at rest at `initial_draft`, water at rest with the
+/// layers; closed by a lid if `lid`; at rest, or swaying as `sway` — a sloshing tank), the
+/// box centred, released at rest at `initial_draft`, water at rest with the
 /// artificial viscosity of [`ArtificialViscosity::for_depth`] (free-surface stability),
 /// M4 kernel `h = 1.3 Δx`, `ConjugateGradient::default()` pressure solve.
 ///
@@ -239,14 +330,20 @@ pub fn floating_box(case: &FloatingBox) -> Result<FloatingBoxRun> {
         value,
         rule: "the floating-box scene could not be built from this value",
     };
-    let tank = water_tank(
-        case.tank_width,
-        case.depth,
-        case.depth + bh + 4.0 * dx,
-        dx,
-        true,
-        in_box,
-    )?;
+    let top = case.lid.unwrap_or(case.depth + bh + 4.0 * dx);
+    let mut tank = water_tank(case.tank_width, case.depth, top, dx, true, in_box)?;
+    if let Some(lid) = case.lid {
+        let t = 3.0 * dx;
+        let cover = lattice::fill_box(
+            Vector::<2>::new(-t, lid),
+            Vector::<2>::new(case.tank_width + t, lid + t),
+            dx,
+        )
+        .map_err(|_| bad("lid", lid))?;
+        let mut points = tank.walls.position.clone();
+        points.extend(cover);
+        tank.walls = ParticleSet::from_lattice(points, dx, rho).map_err(|_| bad("lid", lid))?;
+    }
     let box_points = lattice::fill_box(
         Vector::<2>::new(cx - 0.5 * bw, bottom),
         Vector::<2>::new(cx + 0.5 * bw, bottom + bh),
@@ -265,8 +362,19 @@ pub fn floating_box(case: &FloatingBox) -> Result<FloatingBoxRun> {
     let body = RigidBody::from_lattice(box_points, dx, density, constraint, g)
         .map_err(structure_error(0))?;
     let weight = body.mass() * g.norm();
-    let mut sim = SimulationBuilder::new(tank.isph, tank.fluid)
-        .wall(tank.walls)
+    let builder = SimulationBuilder::new(tank.isph, tank.fluid);
+    let builder = match case.sway {
+        None => builder.wall(tank.walls),
+        Some(sway) => builder.moving_wall(
+            tank.walls,
+            Box::new(HarmonicTranslation {
+                amplitude: Vector::<2>::new(sway.amplitude, 0.0),
+                omega: sway.omega,
+                phase: -std::f64::consts::FRAC_PI_2,
+            }),
+        ),
+    };
+    let mut sim = builder
         .structure(Box::new(body))
         .force_relaxation(case.relaxation)
         .coupling_iterations(CouplingIterations {
@@ -280,6 +388,8 @@ pub fn floating_box(case: &FloatingBox) -> Result<FloatingBoxRun> {
         half_width: 0.5 * bw,
         weight,
         samples: Vec::new(),
+        grid: CellGrid::new(dx, Periodicity::none()).map_err(|_| bad("n_depth", dx))?,
+        near: NeighbourList::new(),
     };
     sim.run(case.t_end, &mut [&mut rec])?;
     Ok(FloatingBoxRun {
@@ -288,6 +398,46 @@ pub fn floating_box(case: &FloatingBox) -> Result<FloatingBoxRun> {
         particles: (n_fluid, n_box),
         wall_seconds: start.elapsed().as_secs_f64(),
     })
+}
+
+/// Angular frequency of a tank's first sloshing mode, `ω₁ = √(g k tanh k d)` with
+/// `k = π / W` (linear theory: the standing wave of wavelength `2W`).
+///
+/// ```
+/// let w = floe_coupling::cases::first_sloshing_frequency(0.6, 0.15, 9.81);
+/// assert!((w - 5.806).abs() < 1e-3);
+/// ```
+pub fn first_sloshing_frequency(width: f64, depth: f64, g: f64) -> f64 {
+    let k = std::f64::consts::PI / width;
+    (g * k * (k * depth).tanh()).sqrt()
+}
+
+/// The violent-sloshing tank with a floating rigid plate of issue 6 ("stability on hard
+/// cases"), as a [`FloatingBox`]: a closed tank 0.6 m wide with 0.15 m of water and a lid
+/// at 0.4 m (rounded to the lattice), `n_depth` particles over the depth, swayed at the
+/// first mode's frequency [`first_sloshing_frequency`] with amplitude `amplitude` for
+/// `periods` periods; a free plate 0.24 m × 0.06 m of 0.8 the water's density, released at
+/// its Archimedes draft (0.048 m, rounded to the lattice), strongly coupled (up to 30
+/// coupling iterations a step: the plate is lighter than the water it moves). Resonant forcing makes the sloshing grow until its
+/// waves break and hit the lid; the plate rides them and may strike the walls.
+pub fn sloshing_tank(n_depth: usize, amplitude: f64, periods: f64) -> FloatingBox {
+    let (width, depth, size, ratio) = (0.6, 0.15, (0.24, 0.06), 0.8);
+    let dx = depth / n_depth as f64;
+    let omega = first_sloshing_frequency(width, depth, 9.81);
+    FloatingBox {
+        tank_width: width,
+        depth,
+        size,
+        density_ratio: ratio,
+        initial_draft: (ratio * size.1 / dx).round() * dx,
+        n_depth,
+        t_end: periods * std::f64::consts::TAU / omega,
+        free: true,
+        relaxation: 1.0,
+        coupling_iterations: 30,
+        sway: Some(Sway { amplitude, omega }),
+        lid: Some((0.4 / dx).round() * dx),
+    }
 }
 
 /// The hydrostatic plate of O'Connor & Rogers (2021, "A fluid–structure interaction model
@@ -319,10 +469,19 @@ impl HydrostaticPlate {
     /// values (plane strain: `D = E t³/(12 (1 − ν²))`).
     pub fn theory() -> f64 {
         let (l, t, depth) = PLATE;
-        let (e, nu, rho_s, rho_f, g) = (67.5e9, 0.3, 2700.0, 1000.0, 9.81);
-        let d = e * t.powi(3) / (12.0 * (1.0 - nu * nu));
-        let q = g * (rho_f * depth + rho_s * t);
+        let material = Self::material();
+        let d = material.plate_modulus() * t.powi(3) / 12.0;
+        let q = 9.81 * (1000.0 * depth + material.density * t);
         -q * l.powi(4) / (384.0 * d)
+    }
+
+    /// The plate's aluminium: `E = 67.5 GPa`, `ν = 0.3`, `ρ_s = 2700 kg/m³`.
+    pub fn material() -> Material {
+        Material {
+            youngs_modulus: 67.5e9,
+            poisson_ratio: 0.3,
+            density: 2700.0,
+        }
     }
 }
 
@@ -331,13 +490,16 @@ impl HydrostaticPlate {
 pub struct PlateSample {
     /// Time (s).
     pub t: f64,
-    /// Mid-span deflection (m): mean vertical displacement of the plate's particles within
-    /// half a spacing of `x = L/2`.
+    /// Mid-span deflection at the step's end (m): mean vertical displacement of the plate's
+    /// particles within half a spacing of `x = L/2`.
     pub deflection: f64,
     /// Vertical interface force on the plate over the column's weight `ρ_f g H L`.
     pub force_over_weight: f64,
     /// Solid sub-steps in the step.
     pub substeps: usize,
+    /// Time mean of the mid-span deflection over the step's solid sub-steps (m), by the
+    /// trapezoidal rule.
+    pub step_mean_deflection: f64,
 }
 
 /// Result of [`hydrostatic_plate`].
@@ -354,14 +516,23 @@ pub struct HydrostaticPlateRun {
 }
 
 impl HydrostaticPlateRun {
-    /// Mean deflection over the samples with `t ∈ [t0, t1]` (m); NaN if there are none.
+    /// Time mean of the mid-span deflection over the steps that end in `(t0, t1]` (m), from
+    /// each step's mean over its solid sub-steps ([`PlateSample::step_mean_deflection`]),
+    /// weighted by the step's length; NaN if there are none. The end-of-step samples
+    /// ([`PlateSample::deflection`]) would alias the plate's ringing, whose period is of the
+    /// order of the fluid's step.
     pub fn mean_deflection(&self, t0: f64, t1: f64) -> f64 {
-        let (s, n) = self
-            .samples
-            .iter()
-            .filter(|s| s.t >= t0 && s.t <= t1)
-            .fold((0.0, 0usize), |(s, n), p| (s + p.deflection, n + 1));
-        s / n as f64
+        let mut last = 0.0;
+        let (mut integral, mut duration) = (0.0, 0.0);
+        for p in &self.samples {
+            let dt = p.t - last;
+            last = p.t;
+            if p.t > t0 && p.t <= t1 {
+                integral += p.step_mean_deflection * dt;
+                duration += dt;
+            }
+        }
+        integral / duration
     }
 }
 
@@ -369,6 +540,7 @@ struct PlateRecorder {
     mid: Vec<usize>,
     reference: Vec<Vector<2>>,
     weight: f64,
+    integral: Arc<Mutex<DeflectionIntegral>>,
     samples: Vec<PlateSample>,
 }
 
@@ -379,68 +551,147 @@ impl<K: Kernel<2>> Observer<K, 2> for PlateRecorder {
         report: &StepReport<2>,
     ) -> std::result::Result<(), String> {
         let x = sim.structure(0).ok_or("no plate")?.positions();
-        let deflection = self
-            .mid
-            .iter()
-            .map(|&i| x[i][1] - self.reference[i][1])
-            .sum::<f64>()
-            / self.mid.len() as f64;
+        let deflection = mean_vertical_displacement(x, &self.mid, &self.reference);
+        let step = std::mem::take(&mut *self.integral.lock().map_err(|e| e.to_string())?);
         self.samples.push(PlateSample {
             t: report.time,
             deflection,
             force_over_weight: report.force_on_structures[1] / self.weight,
             substeps: report.max_substeps,
+            step_mean_deflection: step.integral / step.duration,
         });
         Ok(())
     }
 }
 
-/// Runs the hydrostatic plate: the plate's particles at `x < 0` and `x > L` (three spacings
-/// each side, under the tank's side walls) are clamped; side walls of three layers; the plate
-/// is the tank's floor. Saint-Venant–Kirchhoff plate with the default [`ElasticParams`](floe_elastic::ElasticParams)
-/// (hourglass control, Kelvin–Voigt damping) and gravity; water at rest (pressure 0) with the
-/// artificial viscosity of [`ArtificialViscosity::for_depth`]; M4 kernel `h = 1.3 Δx`.
+/// The plate of [`HydrostaticPlate`] at `n_thick` particles across: Saint-Venant–Kirchhoff
+/// (`E = 67.5 GPa`, `ν = 0.3`, `ρ_s = 2700 kg/m³`), the default [`ElasticParams`] with
+/// gravity and the background damping `damping` (1/s), M4 kernel `h = 1.3 Δx`, particles at
+/// `x < 0` and `x > L` (three spacings each side) clamped, and the particles within half a
+/// spacing of mid-span.
+struct ClampedPlate {
+    body: ElasticBody<CubicSpline<2>, SaintVenantKirchhoff, 2>,
+    dx: f64,
+    reference: Vec<Vector<2>>,
+    mid: Vec<usize>,
+}
+
+impl ClampedPlate {
+    fn new(n_thick: usize, damping: f64) -> Result<Self> {
+        let (l, thick, _) = PLATE;
+        let bad = || crate::Error::InvalidParameter {
+            name: "n_thick",
+            value: n_thick as f64,
+            rule: "the hydrostatic plate needs at least 3 particles across",
+        };
+        if n_thick < 3 {
+            return Err(bad());
+        }
+        let dx = thick / n_thick as f64;
+        let clamp = 3.0 * dx;
+        let points = lattice::fill_box(
+            Vector::<2>::new(-clamp, -thick),
+            Vector::<2>::new(l + clamp, 0.0),
+            dx,
+        )
+        .map_err(|_| bad())?;
+        let model =
+            SaintVenantKirchhoff::new(HydrostaticPlate::material()).map_err(structure_error(0))?;
+        let kernel = CubicSpline::<2>::new(1.3 * dx).map_err(|_| bad())?;
+        let params = ElasticParams {
+            background_damping: damping,
+            ..ElasticParams::with_gravity()
+        };
+        let mut body = ElasticBody::from_lattice(points, dx, model, kernel, params)
+            .map_err(structure_error(0))?;
+        body.clamp(|x| x[0] < 0.0 || x[0] > l);
+        let reference = body.reference_positions().to_vec();
+        let mid = (0..reference.len())
+            .filter(|&i| (reference[i][0] - 0.5 * l).abs() <= 0.5 * dx + 1e-12)
+            .collect();
+        Ok(Self {
+            body,
+            dx,
+            reference,
+            mid,
+        })
+    }
+
+    fn deflection(&self) -> f64 {
+        mean_vertical_displacement(self.body.positions(), &self.mid, &self.reference)
+    }
+}
+
+/// The dry plate's mid-span deflection (m): the plate of [`hydrostatic_plate`] at `n_thick`
+/// particles across, without water, under its weight and the column's hydrostatic pressure
+/// `ρ_f g H` as forces `ρ_f g H Δx` on its top particles between the clamps, relaxed to rest
+/// by dynamic relaxation (background damping `γ = ω₁`, about half critical, for 6 periods of
+/// the first clamped–clamped mode `ω₁ = 22.37 √(D/(ρ_s t L⁴))`). The same solid under the
+/// same load as the coupled run: their difference is the coupling's error, their common
+/// difference from [`HydrostaticPlate::theory`] the solid's.
+///
+/// # Errors
+/// `n_thick < 3`; any error of the body.
+pub fn dry_plate_deflection(n_thick: usize) -> Result<f64> {
+    let (l, thick, depth) = PLATE;
+    let material = HydrostaticPlate::material();
+    let bending = material.plate_modulus() * thick.powi(3) / 12.0;
+    let omega = 22.37 * (bending / (material.density * thick * l.powi(4))).sqrt();
+    let mut plate = ClampedPlate::new(n_thick, omega)?;
+    let load = 1000.0 * 9.81 * depth * plate.dx;
+    let top = -0.5 * plate.dx;
+    for (f, x) in plate
+        .body
+        .external_forces_mut()
+        .iter_mut()
+        .zip(&plate.reference)
+    {
+        if (x[1] - top).abs() < 1e-9 && x[0] > 0.0 && x[0] < l {
+            *f = Vector::<2>::new(0.0, -load);
+        }
+    }
+    let period = std::f64::consts::TAU / omega;
+    for _ in 0..300 {
+        plate
+            .body
+            .advance(period / 50.0)
+            .map_err(structure_error(0))?;
+    }
+    Ok(plate.deflection())
+}
+
+/// Runs the hydrostatic plate: the plate (Saint-Venant–Kirchhoff, the default
+/// [`ElasticParams`] with hourglass control, Kelvin–Voigt damping and gravity, M4 kernel
+/// `h = 1.3 Δx`) is the tank's floor, its particles at `x < 0` and `x > L` (three spacings
+/// each side, under the tank's side walls of three layers) clamped; water at rest (pressure
+/// 0) with the artificial viscosity of [`ArtificialViscosity::for_depth`]. The plate advances
+/// one sub-step at a time so that each sample also carries the deflection's mean over its
+/// step ([`PlateSample::step_mean_deflection`]).
 ///
 /// # Errors
 /// Scene construction errors and any step error.
 pub fn hydrostatic_plate(case: &HydrostaticPlate) -> Result<HydrostaticPlateRun> {
-    use floe_elastic::{ElasticBody, ElasticParams, Material, SaintVenantKirchhoff};
     let start = std::time::Instant::now();
-    let (l, thick, depth) = PLATE;
-    let bad = |name: &'static str, value: f64| crate::Error::InvalidParameter {
-        name,
-        value,
-        rule: "the hydrostatic-plate scene could not be built from this value",
-    };
-    if case.n_thick < 3 {
-        return Err(bad("n_thick", case.n_thick as f64));
-    }
-    let dx = thick / case.n_thick as f64;
+    let (l, _, depth) = PLATE;
+    let plate = ClampedPlate::new(case.n_thick, 0.0)?;
+    let dx = plate.dx;
     let rho = 1000.0;
-    let clamp = 3.0 * dx;
     let tank = water_tank(l, depth, depth + 4.0 * dx, dx, false, |_| false)?;
-    let plate = lattice::fill_box(
-        Vector::<2>::new(-clamp, -thick),
-        Vector::<2>::new(l + clamp, 0.0),
-        dx,
-    )
-    .map_err(|_| bad("n_thick", case.n_thick as f64))?;
-    let model = SaintVenantKirchhoff::new(Material {
-        youngs_modulus: 67.5e9,
-        poisson_ratio: 0.3,
-        density: 2700.0,
-    })
-    .map_err(structure_error(0))?;
-    let mut body =
-        ElasticBody::from_lattice(plate, dx, model, tank.kernel, ElasticParams::with_gravity())
-            .map_err(structure_error(0))?;
-    body.clamp(|x| x[0] < 0.0 || x[0] > l);
-    let reference = body.reference_positions().to_vec();
-    let mid: Vec<usize> = (0..reference.len())
-        .filter(|&i| (reference[i][0] - 0.5 * l).abs() <= 0.5 * dx + 1e-12)
-        .collect();
+    let ClampedPlate {
+        body,
+        reference,
+        mid,
+        ..
+    } = plate;
     let n_plate = reference.len();
     let n_fluid = tank.fluid.particles.len();
+    let integral = Arc::new(Mutex::new(DeflectionIntegral::default()));
+    let body = TimeMeanDeflection {
+        body: Box::new(body),
+        mid: mid.clone(),
+        reference: reference.clone(),
+        integral: Arc::clone(&integral),
+    };
     let mut sim = SimulationBuilder::new(tank.isph, tank.fluid)
         .wall(tank.walls)
         .structure(Box::new(body))
@@ -454,6 +705,7 @@ pub fn hydrostatic_plate(case: &HydrostaticPlate) -> Result<HydrostaticPlateRun>
         mid,
         reference,
         weight: rho * 9.81 * depth * l,
+        integral,
         samples: Vec::new(),
     };
     sim.run(case.t_end, &mut [&mut rec])?;
@@ -758,14 +1010,13 @@ impl<K: Kernel<2>> Observer<K, 2> for GateRecorder {
 /// Runs the elastic gate: the water on `[0, 0.1] × [0, 0.14]`, a wall at its left and a floor
 /// from `x = −3Δx` to `0.5 m` (three layers), the gate at `x ∈ [0.1, 0.105]` from the floor up
 /// to `0.079 m` and clamped above that over three spacings, a wall above the clamp; the gate
-/// Saint-Venant–Kirchhoff with the default [`ElasticParams`](floe_elastic::ElasticParams)
+/// Saint-Venant–Kirchhoff with the default [`ElasticParams`]
 /// and gravity; the water of [`water_tank`]. A step error ends the run early: the samples so
 /// far and the error are returned.
 ///
 /// # Errors
 /// Scene construction errors.
 pub fn elastic_gate(case: &ElasticGate) -> Result<ElasticGateRun> {
-    use floe_elastic::{ElasticBody, ElasticParams, Material, SaintVenantKirchhoff};
     let start = std::time::Instant::now();
     let (width, height, gate_l, gate_t) = (0.1, 0.14, 0.079, 0.005);
     let bad = |name: &'static str, value: f64| crate::Error::InvalidParameter {

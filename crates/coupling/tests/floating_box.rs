@@ -20,6 +20,8 @@ fn run(ratio: f64, initial_draft: f64) -> FloatingBoxRun {
         free: true,
         relaxation: 1.0,
         coupling_iterations: 1,
+        sway: None,
+        lid: None,
     })
     .unwrap()
 }

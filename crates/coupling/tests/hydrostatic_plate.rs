@@ -1,9 +1,9 @@
 //! The hydrostatic plate (O'Connor & Rogers 2021; issue 6): a 2 m water column on an elastic
 //! aluminium plate (`E = 67.5 GPa`, `ρ_s = 2700 kg/m³`, 1 m × 0.05 m) clamped at both ends.
 //! The mid-span deflection averaged over t ∈ [0.25, 0.5] s is compared with plate theory,
-//! `−q L⁴/(384 D)` = −7.06·10⁻⁵ m.
+//! `−q L⁴/(384 D)` = −7.06·10⁻⁵ m, and with the same plate relaxed dry under the same load.
 
-use floe_coupling::cases::{HydrostaticPlate, hydrostatic_plate};
+use floe_coupling::cases::{HydrostaticPlate, dry_plate_deflection, hydrostatic_plate};
 
 /// CI resolution: 3 particles through the plate (Δx = 16.7 mm; 7200 fluid particles),
 /// ≈ 8900 solid sub-steps per fluid step. The explicit coupling is **not** stable for this
@@ -11,14 +11,26 @@ use floe_coupling::cases::{HydrostaticPlate, hydrostatic_plate};
 /// the plate's modes is several times the plate's own 135 kg/m². Measured: `ω = 1` blows up
 /// at t = 0.405 s (a fluid particle at 124 m/s); `ω = 0.5` runs but the interface force
 /// swings between −4.3 and +1.2 column weights and the mean deflection misses by +17%;
-/// `ω = 0.2` (this test) gives −7.002·10⁻⁵ m, −0.81%, with the deflection still oscillating
-/// by about ±1e-4 m (period ≈ 0.08 s) about its mean. With about three oscillations in the
-/// averaging window the mean is uncertain by some 10–20% of the static value, so the 0.81%
-/// is partly fortunate: the finer runs of the example `hydrostatic_plate` give +8.39% (4
-/// across) and +7.85% (6 across), outside 5% (docs/ARCHITECTURE.md). The tolerance is the
-/// issue's 5%; a change that moves this coarse run by more fails it.
+/// `ω = 0.2` (this test) runs, the plate ringing about its mean by ±1e-4 m at a period of
+/// the order of the fluid's step. The mean is therefore the time mean over the solid's
+/// sub-steps: the end-of-step samples alias the ringing (their mean over the window is
+/// +3.7%; it was −0.81% before the no-penetration safeguard took the nearest boundary
+/// particle over all boundaries, the change that gives these figures).
+///
+/// Two checks:
+/// - against plate theory, the issue's 5%: measured +1.42%. Plate theory leaves out the
+///   shear deflection, which Timoshenko's beam puts at `4 E'/(κ G) (t/L)²` ≈ +3.4% of it
+///   here (`κ = 5/6`, plane strain), and the finer runs of the example `hydrostatic_plate`
+///   sit at +7.7% (4 across) and +8.1% (6 across), outside 5% (docs/ARCHITECTURE.md);
+/// - against the same plate without water under the column's hydrostatic load,
+///   [`dry_plate_deflection`]: the coupling's own error, the solid's discretisation error
+///   taken out. Measured −1.7% (dry +3.2% from theory). The tolerance, 3%, allows the
+///   residual ringing of the step means in the window (±8·10⁻⁶ m with a period of three
+///   steps, under 1% of the mean over 25 steps) and the load's place (the dry load acts on
+///   the top particles, the water's pressure on the particles within the kernel's reach of
+///   the interface); a coupling that gets the load wrong by more fails it.
 #[test]
-fn hydrostatic_plate_mid_span_deflection_matches_plate_theory_within_5_percent() {
+fn hydrostatic_plate_mid_span_deflection_matches_plate_theory_and_the_dry_plate() {
     let run = hydrostatic_plate(&HydrostaticPlate {
         n_thick: 3,
         t_end: 0.5,
@@ -28,17 +40,25 @@ fn hydrostatic_plate_mid_span_deflection_matches_plate_theory_within_5_percent()
     .unwrap();
     let mean = run.mean_deflection(0.25, 0.5);
     let theory = HydrostaticPlate::theory();
-    let error = mean / theory - 1.0;
+    let dry = dry_plate_deflection(3).unwrap();
+    let (error, coupling) = (mean / theory - 1.0, mean / dry - 1.0);
     println!(
         "{} fluid, {} plate particles, Δx = {:.4} m, {} steps, {:.1} s: mean mid-span \
-         deflection over [0.25, 0.5] s {mean:.4e} m vs theory {theory:.4e} m ({:+.2}%)",
+         deflection over [0.25, 0.5] s {mean:.4e} m vs theory {theory:.4e} m ({:+.2}%), vs \
+         the dry plate {dry:.4e} m ({:+.2}%; dry vs theory {:+.2}%)",
         run.particles.0,
         run.particles.1,
         run.dx,
         run.samples.len(),
         run.wall_seconds,
-        100.0 * error
+        100.0 * error,
+        100.0 * coupling,
+        100.0 * (dry / theory - 1.0)
     );
     assert!((theory - (-7.06e-5)).abs() < 0.005e-5, "theory {theory}");
-    assert!(error.abs() <= 0.05, "error {error}");
+    assert!(error.abs() <= 0.05, "error against plate theory {error}");
+    assert!(
+        coupling.abs() <= 0.03,
+        "error against the dry plate {coupling}"
+    );
 }

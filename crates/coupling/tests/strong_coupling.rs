@@ -24,6 +24,8 @@ fn light_box(iterations: usize) -> (FloatingBox, floe_coupling::Result<FloatingB
         free: true,
         relaxation: 1.0,
         coupling_iterations: iterations,
+        sway: None,
+        lid: None,
     };
     let run = floating_box(&case);
     (case, run)

@@ -27,6 +27,8 @@ fn a_heavy_box_rests_on_the_floor() {
         free: true,
         relaxation: 1.0,
         coupling_iterations: 1,
+        sway: None,
+        lid: None,
     })
     .expect("the run");
     let deepest = run

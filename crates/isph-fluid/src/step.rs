@@ -215,7 +215,8 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
     /// 3. PPE (eq. 7) at `r*` with the chosen source, solved by the pressure solver, warm
     ///    started from the last pressure;
     /// 4. corrector `uⁿ⁺¹ = u* - Δt ∇P/ρ₀`, `rⁿ⁺¹ = rⁿ + Δt (uⁿ + uⁿ⁺¹)/2`;
-    /// 5. boundary pressures extrapolated from the fluid; checks for NaN and escapes.
+    /// 5. particle shifting, then the no-penetration safeguard; boundary pressures
+    ///    extrapolated from the fluid; checks for NaN and escapes.
     ///
     /// # Errors
     /// [`Error::PressureNotConverged`], [`Error::SolverFailed`], [`Error::NonFinite`],
@@ -364,12 +365,13 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
             Vector::zeros()
         };
 
-        // 5. No-penetration safeguard, particle shifting, boundary pressures and checks.
-        if self.params.no_penetration {
-            self.keep_out_of_boundaries(fluid, boundaries)?;
-        }
+        // 5. Particle shifting, the no-penetration safeguard (last, so that no shift moves a
+        //    particle back into a boundary), boundary pressures and checks.
         if let Some(shifting) = self.params.shifting {
             self.shift(fluid, boundaries, dt, shifting)?;
+        }
+        if self.params.no_penetration {
+            self.keep_out_of_boundaries(fluid, boundaries)?;
         }
         self.boundary_pressures(&r_star, boundaries, &fluid.pressure)?;
         self.r_star = r_star;
@@ -800,11 +802,14 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
     }
 
     /// Keeps fluid particles out of boundaries: a fluid particle closer than `Δx` to a
-    /// boundary particle (the nearest one decides) loses the velocity component with which it
-    /// approaches it along the boundary's normal, and is moved back to half a spacing in
-    /// front of the boundary particle if it has passed that plane (the boundary's surface).
-    /// A safeguard for particles the pressure cannot hold back — free-surface (Dirichlet)
-    /// particles sliding along a floor at a surge front; inactive for fluid at rest.
+    /// boundary particle (the nearest one over all boundaries decides) loses the velocity
+    /// component with which it approaches it along the boundary's normal, and is
+    /// moved back to half a spacing in front of the boundary particle if it has passed that
+    /// plane (the boundary's surface). Two passes: a particle pushed out of one boundary
+    /// towards another (water between a floe and a wall) is pushed out of that one too where
+    /// the gap leaves room. A safeguard for particles the pressure cannot hold back —
+    /// free-surface (Dirichlet) particles sliding along a floor at a surge front; inactive
+    /// for fluid at rest.
     fn keep_out_of_boundaries(
         &mut self,
         fluid: &mut Fluid<D>,
@@ -826,8 +831,25 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
                 let len = n.norm();
                 *n = if len > 0.0 { *n / len } else { Vector::zeros() };
             }
-            let normal = &w.normal;
-            let list = &w.fluid_to_wall;
+        }
+        let walls = &self.walls;
+        // The nearest boundary particle (boundary, particle, displacement from it) of a fluid
+        // particle at `x` among its neighbour lists of the step.
+        let nearest = |i: usize, x: &Vector<D>| {
+            let mut best: Option<(usize, usize, Vector<D>)> = None;
+            for (s, (b, w)) in boundaries.iter().zip(walls).enumerate() {
+                let p = b.particles;
+                for &j in w.fluid_to_wall.neighbours(i) {
+                    let j = j as usize;
+                    let d = periodicity.displacement(x, &p.position[j]);
+                    if best.is_none_or(|(_, _, e)| d.norm_squared() < e.norm_squared()) {
+                        best = Some((s, j, d));
+                    }
+                }
+            }
+            best
+        };
+        for _pass in 0..2 {
             fluid
                 .particles
                 .position
@@ -835,19 +857,12 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
                 .zip(fluid.particles.velocity.par_iter_mut())
                 .enumerate()
                 .for_each(|(i, (x, u))| {
-                    let nearest =
-                        list.neighbours(i)
-                            .iter()
-                            .map(|&j| j as usize)
-                            .min_by(|&a, &c| {
-                                let da = periodicity.displacement(x, &p.position[a]).norm_squared();
-                                let dc = periodicity.displacement(x, &p.position[c]).norm_squared();
-                                da.total_cmp(&dc)
-                            });
-                    let Some(j) = nearest else { return };
+                    let Some((s, j, d)) = nearest(i, x) else {
+                        return;
+                    };
+                    let p = boundaries[s].particles;
                     let spacing = p.volume(j).powf(1.0 / D as f64);
-                    let d = periodicity.displacement(x, &p.position[j]);
-                    let n = normal[j];
+                    let n = walls[s].normal[j];
                     if d.norm() >= spacing || n == Vector::<D>::zeros() {
                         return;
                     }
