@@ -405,7 +405,8 @@ pub fn floating_box(case: &FloatingBox) -> Result<FloatingBoxRun> {
 ///
 /// ```
 /// let w = floe_coupling::cases::first_sloshing_frequency(0.6, 0.15, 9.81);
-/// assert!((w - 5.806).abs() < 1e-3);
+/// // k = π/0.6 = 5.236 1/m, tanh(k d) = 0.6558: ω₁ = √(9.81 · 5.236 · 0.6558) = 5.8039 rad/s
+/// assert!((w - 5.8039).abs() < 1e-4);
 /// ```
 pub fn first_sloshing_frequency(width: f64, depth: f64, g: f64) -> f64 {
     let k = std::f64::consts::PI / width;

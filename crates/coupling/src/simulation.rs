@@ -739,7 +739,10 @@ struct Exchange<const D: usize> {
 ///    solids, corrector, shifting; the fluid writes each boundary particle's pressure `P_a`);
 /// 3. interface forces on the solid particles: pressure ([`interface_pressure_force`],
 ///    eq. 13) and viscous ([`interface_viscous_force`], eq. 14), pairwise opposite;
-/// 4. each structure advances over the same `Δt` in its own sub-steps under those forces;
+/// 4. each structure advances over the same `Δt` in its own sub-steps under those forces
+///    (with [`CouplingIterations`], steps 0–4 are repeated to the interface's fixed point);
+///    then fluid particles less than half a spacing in front of a structure where it now
+///    is are moved back out of it ([`Isph::push_out_of_moved_boundaries`]);
 /// 5. heat, if on ([`SimulationBuilder::heat`]): the enthalpy of the fluid and the thermal
 ///    structures advances over `Δt` at the end-of-step positions (floe-heat's [`Heat::step`]:
 ///    explicit sub-steps at its stability limit, or implicit); walls are adiabatic;
@@ -1089,6 +1092,14 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
             self.rewind(start)?;
         };
         let (step, time) = (self.steps, self.time);
+        // 4b. The fluid moved out of the structures where they are at the step's end.
+        self.push_fluid_out_of_structures()
+            .map_err(|source| Error::Fluid {
+                step,
+                time,
+                module: Module::Fluid,
+                source,
+            })?;
         // 5. Heat over the fluid and the thermal structures; 6. melted particles to the fluid.
         let heat = self.conduct(dt).map_err(|source| Error::Heat {
             step,
@@ -1262,6 +1273,39 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
             max_substeps,
             structure_seconds: structures_started.elapsed().as_secs_f64(),
         })
+    }
+
+    /// Step 4b: with the fluid's no-penetration safeguard on, fluid particles less than half a
+    /// spacing in front of a structure at its end-of-step position are moved back out of it
+    /// ([`Isph::push_out_of_moved_boundaries`]); the safeguard of the fluid step saw the
+    /// structures where they were before they advanced. Nothing without structures.
+    fn push_fluid_out_of_structures(&mut self) -> floe_isph::Result<()> {
+        if self.solids.is_empty() || !self.isph.params().no_penetration {
+            return Ok(());
+        }
+        for s in &mut self.solids {
+            let b = s.body.as_ref();
+            s.view.position.copy_from_slice(b.positions());
+            s.view.velocity.copy_from_slice(b.velocities());
+        }
+        let mut boundaries: Vec<Boundary<'_, D>> =
+            Vec::with_capacity(self.walls.len() + self.solids.len());
+        for w in &mut self.walls {
+            boundaries.push(Boundary {
+                particles: &w.particles,
+                acceleration: None,
+                pressure: &mut w.pressure,
+            });
+        }
+        for s in &mut self.solids {
+            boundaries.push(Boundary {
+                particles: &s.view,
+                acceleration: None,
+                pressure: &mut s.pressure,
+            });
+        }
+        self.isph
+            .push_out_of_moved_boundaries(&mut self.fluid, &boundaries)
     }
 
     /// Heat conduction over `dt` across the fluid and the thermal structures (walls and the

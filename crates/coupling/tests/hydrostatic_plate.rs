@@ -14,17 +14,18 @@ use floe_coupling::cases::{HydrostaticPlate, dry_plate_deflection, hydrostatic_p
 /// `ω = 0.2` (this test) runs, the plate ringing about its mean by ±1e-4 m at a period of
 /// the order of the fluid's step. The mean is therefore the time mean over the solid's
 /// sub-steps: the end-of-step samples alias the ringing (their mean over the window is
-/// +3.7%; it was −0.81% before the no-penetration safeguard took the nearest boundary
-/// particle over all boundaries, the change that gives these figures).
+/// −0.26% here and was +3.81% with the fluid's no-penetration safeguard run after the shift,
+/// while the time mean moved from +1.42% to +1.40%).
 ///
 /// Two checks:
-/// - against plate theory, the 5%: measured +1.42%. Plate theory leaves out the
+/// - against plate theory, the 5%: measured +1.40%. Plate theory leaves out the
 ///   shear deflection, which Timoshenko's beam puts at `4 E'/(κ G) (t/L)²` ≈ +3.4% of it
 ///   here (`κ = 5/6`, plane strain), and the finer runs of the example `hydrostatic_plate`
-///   sit at +7.7% (4 across) and +8.1% (6 across), outside 5% (docs/ARCHITECTURE.md);
+///   sit at +6.0% (4 across) and +7.4% (6 across), outside 5% (docs/ARCHITECTURE.md);
 /// - against the same plate without water under the column's hydrostatic load,
 ///   [`dry_plate_deflection`]: the coupling's own error, the solid's discretisation error
-///   taken out. Measured −1.7% (dry +3.2% from theory). The tolerance, 3%, allows the
+///   taken out. Measured −1.75% (dry +3.20% from theory; −2.72% and −1.34% at 4 and 6
+///   across). The tolerance, 3%, allows the
 ///   residual ringing of the step means in the window (±8·10⁻⁶ m with a period of three
 ///   steps, under 1% of the mean over 25 steps) and the load's place (the dry load acts on
 ///   the top particles, the water's pressure on the particles within the kernel's reach of

@@ -136,8 +136,10 @@ fn tank(amplitude: f64) -> Deviation {
 }
 
 /// Tolerances, from the second step on: the mass-mean velocity follows the walls within 1%
-/// of their speed amplitude `A ω` (measured 0.37%); the particles off the free surface
-/// within 10% (measured 5.9%, growing slowly as the free-surface corners start a slosh; the
+/// of their speed amplitude `A ω` (measured 0.35%); the particles off the free surface
+/// within 10% (measured 8.2%, growing slowly as the free-surface corners start a slosh;
+/// running the fluid's no-penetration safeguard after the shift instead of before raised it
+/// to 10.1%; the
 /// free-surface corner particles reach 16%); the pressure's RMS deviation from the moving
 /// frame's hydrostatics stays below `A ω³ Δt / |g|` (3.4%), the change of the effective
 /// gravity over one step, which is the size of the error the fluid's lagged `∇P` in its

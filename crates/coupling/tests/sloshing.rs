@@ -20,11 +20,22 @@ use floe_coupling::cases::{floating_box, sloshing_tank};
 /// And the case is as hard as it claims: the water reaches the lid (its highest particle
 /// centre within a spacing of the lid).
 ///
-/// Not asserted, printed: issue 6's penetration criterion (no fluid particle closer than
-/// half a spacing to a solid particle's centre) does not hold yet. The closest approach
-/// measured 0.29 Δx fluid–wall and 0.26 Δx fluid–plate, the same over 10 and 30 periods
-/// (the safeguard acts on the plate where it is at the step's start; the plate then moves
-/// by its own advance).
+/// And issue 6's penetration criterion: no fluid particle closer than half a spacing to the
+/// centre of a wall or plate particle at any step's end. The fluid step's safeguard sees the
+/// plate where it is at the step's start; the plate then advances into the water, and the
+/// coupled step moves the particles it overran back out
+/// ([`push_out_of_moved_boundaries`](floe_isph::Isph::push_out_of_moved_boundaries)).
+/// Without that pass the closest approach measured 0.29 Δx fluid–wall and 0.26 Δx
+/// fluid–plate (the same over 10, 30 and 50 periods); with it 0.5000 Δx over these 10
+/// periods, the push's own half spacing. The tolerance, 1e-9 Δx, is round-off: the push puts
+/// a particle exactly half a spacing in front of its nearest boundary particle, which makes
+/// its distance from every boundary particle at least that; a particle it missed (not in
+/// the step's lists, squeezed between two bodies beyond two passes) fails it. Beyond these
+/// 10 periods it does not hold everywhere: over 50 (example `sloshing_tank`) 26 of 12 669
+/// steps come closer, down to 0.34 Δx — water caught between the plate and a wall the plate
+/// has come within one spacing of, which no position can keep half a spacing from both, and
+/// jets at the lid's corners; one jet there also passes the speed bound (4.1 m/s at
+/// t = 12.4–12.6 s; 2.9 m/s without the end-of-step pass).
 #[test]
 fn a_resonantly_sloshing_tank_with_a_floating_plate_stays_stable_for_ten_periods() {
     let (amplitude, periods) = (0.025, 10.0);
@@ -59,7 +70,7 @@ fn a_resonantly_sloshing_tank_with_a_floating_plate_stays_stable_for_ten_periods
     let bound = (2.0 * 9.81 * lid).sqrt() + 2.0 * sway.amplitude * sway.omega;
     println!(
         "{periods} periods ({:.1} s, {} steps, {:?} particles, {:.1} s): closest approach \
-         fluid–wall {fluid_wall:.4} Δx, fluid–plate {fluid_plate:.4} Δx, plate–wall \
+         fluid–wall {fluid_wall:.6} Δx, fluid–plate {fluid_plate:.6} Δx, plate–wall \
          {plate_wall:.4} Δx; highest water {crest:.3} m (lid {lid:.3} m); largest speed {speed:.3} \
          m/s (bound {bound:.2}), plate {plate_speed:.3} m/s; Newton residual {newton:.1e}",
         case.t_end,
@@ -84,4 +95,8 @@ fn a_resonantly_sloshing_tank_with_a_floating_plate_stays_stable_for_ten_periods
     assert!(plate_speed <= bound, "plate speed {plate_speed} m/s");
     assert!(newton <= 1e-12, "Newton residual {newton}");
     assert!(crest >= lid - dx, "the water only reached {crest} m");
+    assert!(
+        fluid_wall >= 0.5 - 1e-9 && fluid_plate >= 0.5 - 1e-9,
+        "fluid within {fluid_wall} Δx of a wall, {fluid_plate} Δx of the plate"
+    );
 }

@@ -215,7 +215,7 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
     /// 3. PPE (eq. 7) at `r*` with the chosen source, solved by the pressure solver, warm
     ///    started from the last pressure;
     /// 4. corrector `uⁿ⁺¹ = u* - Δt ∇P/ρ₀`, `rⁿ⁺¹ = rⁿ + Δt (uⁿ + uⁿ⁺¹)/2`;
-    /// 5. particle shifting, then the no-penetration safeguard; boundary pressures
+    /// 5. the no-penetration safeguard, then particle shifting; boundary pressures
     ///    extrapolated from the fluid; checks for NaN and escapes.
     ///
     /// # Errors
@@ -365,13 +365,12 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
             Vector::zeros()
         };
 
-        // 5. Particle shifting, the no-penetration safeguard (last, so that no shift moves a
-        //    particle back into a boundary), boundary pressures and checks.
+        // 5. No-penetration safeguard, particle shifting, boundary pressures and checks.
+        if self.params.no_penetration {
+            self.keep_out_of_boundaries(fluid, boundaries, true)?;
+        }
         if let Some(shifting) = self.params.shifting {
             self.shift(fluid, boundaries, dt, shifting)?;
-        }
-        if self.params.no_penetration {
-            self.keep_out_of_boundaries(fluid, boundaries)?;
         }
         self.boundary_pressures(&r_star, boundaries, &fluid.pressure)?;
         self.r_star = r_star;
@@ -810,10 +809,14 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
     /// the gap leaves room. A safeguard for particles the pressure cannot hold back —
     /// free-surface (Dirichlet) particles sliding along a floor at a surge front; inactive
     /// for fluid at rest.
+    ///
+    /// With `velocities` false only positions are corrected (see
+    /// [`push_out_of_moved_boundaries`](Self::push_out_of_moved_boundaries)).
     fn keep_out_of_boundaries(
         &mut self,
         fluid: &mut Fluid<D>,
         boundaries: &[Boundary<'_, D>],
+        velocities: bool,
     ) -> Result<()> {
         let k = &self.kernel;
         let periodicity = self.periodicity;
@@ -867,7 +870,7 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
                         return;
                     }
                     let vn = (*u - p.velocity[j]).dot(&n);
-                    if vn < 0.0 {
+                    if velocities && vn < 0.0 {
                         *u -= n * vn;
                     }
                     let depth = d.dot(&n);
@@ -877,6 +880,69 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
                 });
         }
         Ok(())
+    }
+
+    /// Moves fluid particles back out of boundaries that moved after the last
+    /// [`step`](Self::step): a fluid particle within `Δx` of its nearest boundary particle
+    /// (over all boundaries, among the last step's neighbour lists) and less than half a
+    /// spacing in front of it along the boundary's normal is moved back to half a spacing,
+    /// in two passes; velocities are left to the next pressure solve. For structures that
+    /// advance after the fluid (the coupling's step 4), called with them at their
+    /// end-of-step positions: the step's own no-penetration safeguard
+    /// ([`FluidParams::no_penetration`](crate::FluidParams::no_penetration)) saw them where
+    /// they were at its start. The last step's lists reach the kernel's support, so they hold
+    /// every boundary particle within `Δx` while fluid and boundary moved less than the
+    /// support less `Δx` relative to each other over the step (the step's Courant limit keeps
+    /// them far below).
+    ///
+    /// ```
+    /// use floe_isph::{Boundary, ConjugateGradient, cases::tank_at_rest};
+    ///
+    /// let (mut isph, mut fluid, mut walls) =
+    ///     tank_at_rest::<2>(0.1, 0.05, 5, Box::new(ConjugateGradient::default())).unwrap();
+    /// let dx = 0.01;
+    /// let mut pressure = vec![0.0; walls.len()];
+    /// let dt = isph.stable_dt(&fluid);
+    /// let mut b = [Boundary { particles: &walls, acceleration: None, pressure: &mut pressure }];
+    /// isph.step(&mut fluid, &mut b, dt).unwrap();
+    /// // The tank rises by 0.6 Δx after the step: its floor overruns the lowest water.
+    /// for x in &mut walls.position {
+    ///     x[1] += 0.6 * dx;
+    /// }
+    /// let closest = |fluid: &floe_isph::Fluid<2>| {
+    ///     fluid.particles.position.iter()
+    ///         .flat_map(|x| walls.position.iter().map(move |w| (x - w).norm()))
+    ///         .fold(f64::INFINITY, f64::min)
+    /// };
+    /// assert!(closest(&fluid) < 0.45 * dx);
+    /// let b = [Boundary { particles: &walls, acceleration: None, pressure: &mut pressure }];
+    /// isph.push_out_of_moved_boundaries(&mut fluid, &b).unwrap();
+    /// assert!(closest(&fluid) >= 0.5 * dx * (1.0 - 1e-12), "{}", closest(&fluid));
+    /// // Sets other than the last step's are refused.
+    /// assert!(isph.push_out_of_moved_boundaries(&mut fluid, &[]).is_err());
+    /// ```
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] if `boundaries` or `fluid` are not the sets of the last
+    /// step (another number of sets or of particles); a neighbour-search error.
+    pub fn push_out_of_moved_boundaries(
+        &mut self,
+        fluid: &mut Fluid<D>,
+        boundaries: &[Boundary<'_, D>],
+    ) -> Result<()> {
+        let n = fluid.particles.len();
+        let same = boundaries.len() == self.walls.len()
+            && boundaries.iter().zip(&self.walls).all(|(b, w)| {
+                w.fluid_to_wall.len() == n && w.wall_to_fluid.len() == b.particles.len()
+            });
+        if !same {
+            return Err(Error::InvalidParameter {
+                name: "boundaries",
+                value: boundaries.len() as f64,
+                rule: "must be the fluid and boundary sets of the last step, with as many particles",
+            });
+        }
+        self.keep_out_of_boundaries(fluid, boundaries, false)
     }
 
     /// Fickian particle shifting with free-surface correction and first-order velocity
