@@ -1175,22 +1175,7 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
         // 2. The fluid step.
         let with_accel = step > 0 && self.boundary_acceleration;
         let fluid_report = {
-            let mut boundaries: Vec<Boundary<'_, D>> =
-                Vec::with_capacity(self.walls.len() + self.solids.len());
-            for w in &mut self.walls {
-                boundaries.push(Boundary {
-                    particles: &w.particles,
-                    acceleration: w.motion.as_ref().map(|m| m.acceleration.as_slice()),
-                    pressure: &mut w.pressure,
-                });
-            }
-            for s in &mut self.solids {
-                boundaries.push(Boundary {
-                    particles: &s.view,
-                    acceleration: with_accel.then_some(s.acceleration.as_slice()),
-                    pressure: &mut s.pressure,
-                });
-            }
+            let mut boundaries = boundary_views(&mut self.walls, &mut self.solids, with_accel);
             self.isph
                 .step(&mut self.fluid, &mut boundaries, dt)
                 .map_err(|source| Error::Fluid {
@@ -1284,26 +1269,9 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
             return Ok(());
         }
         for s in &mut self.solids {
-            let b = s.body.as_ref();
-            s.view.position.copy_from_slice(b.positions());
-            s.view.velocity.copy_from_slice(b.velocities());
+            s.view.position.copy_from_slice(s.body.positions());
         }
-        let mut boundaries: Vec<Boundary<'_, D>> =
-            Vec::with_capacity(self.walls.len() + self.solids.len());
-        for w in &mut self.walls {
-            boundaries.push(Boundary {
-                particles: &w.particles,
-                acceleration: None,
-                pressure: &mut w.pressure,
-            });
-        }
-        for s in &mut self.solids {
-            boundaries.push(Boundary {
-                particles: &s.view,
-                acceleration: None,
-                pressure: &mut s.pressure,
-            });
-        }
+        let boundaries = boundary_views(&mut self.walls, &mut self.solids, false);
         self.isph
             .push_out_of_moved_boundaries(&mut self.fluid, &boundaries)
     }
@@ -1537,6 +1505,32 @@ fn copy_set<const D: usize>(dst: &mut ParticleSet<D>, src: &ParticleSet<D>) {
     dst.velocity.clone_from_slice_resized(&src.velocity);
     dst.mass.clone_from_slice_resized(&src.mass);
     dst.density.clone_from_slice_resized(&src.density);
+}
+
+/// The fluid's view of the wall sets (with their prescribed accelerations) and then the
+/// structures (their particle views; the accelerations of the last step if
+/// `with_acceleration`), in the order the fluid's neighbour lists keep them.
+fn boundary_views<'a, const D: usize>(
+    walls: &'a mut [WallSet<D>],
+    solids: &'a mut [Solid<D>],
+    with_acceleration: bool,
+) -> Vec<Boundary<'a, D>> {
+    let mut boundaries = Vec::with_capacity(walls.len() + solids.len());
+    for w in walls {
+        boundaries.push(Boundary {
+            particles: &w.particles,
+            acceleration: w.motion.as_ref().map(|m| m.acceleration.as_slice()),
+            pressure: &mut w.pressure,
+        });
+    }
+    for s in solids {
+        boundaries.push(Boundary {
+            particles: &s.view,
+            acceleration: with_acceleration.then_some(s.acceleration.as_slice()),
+            pressure: &mut s.pressure,
+        });
+    }
+    boundaries
 }
 
 #[cfg(test)]

@@ -14,7 +14,7 @@ use floe_coupling::cases::{floating_box, sloshing_tank};
 ///   pressure solve and the coupling iterations converge);
 /// - no speed exceeds that of a fall from the lid to the floor, `√(2 g h_lid)`, plus twice
 ///   the tank's speed amplitude `A ω` (the fastest the walls can throw a particle back):
-///   3.1 m/s. A blow-up passes it by orders of magnitude; the flow measured 2.5 m/s;
+///   3.1 m/s. A blow-up passes it by orders of magnitude; the flow measured 2.9 m/s;
 /// - Newton's third law holds for the interface forces to round-off.
 ///
 /// And the case is as hard as it claims: the water reaches the lid (its highest particle

@@ -95,8 +95,12 @@ impl Structure<2> for TimeMeanDeflection {
     fn state(&self) -> StructureState<2> {
         self.body.state()
     }
+    /// Restores the body and drops the integral gathered since: a coupling iteration that
+    /// rewinds the step takes it again, and only the last take counts.
     fn restore(&mut self, state: &StructureState<2>) -> floe_elastic::Result<()> {
-        self.body.restore(state)
+        self.body.restore(state)?;
+        *self.integral.lock().unwrap_or_else(|e| e.into_inner()) = DeflectionIntegral::default();
+        Ok(())
     }
     fn cauchy_stress(&self, out: &mut Vec<Matrix<2>>) -> bool {
         self.body.cauchy_stress(out)
