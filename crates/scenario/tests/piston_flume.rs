@@ -10,15 +10,22 @@ use floe_scenario::{Scene, run_scene};
 use std::f64::consts::PI;
 use std::path::Path;
 
-/// One run of the coarse flume, its viscosity coefficient scaled by `1 + eps`: the fitted
-/// `(H, λ)` at the gauges and the flume's piston period, depth and stroke.
-fn coarse_run(eps: f64) -> (f64, f64, Scene) {
+/// The coarse flume: `scenes/piston_flume.toml` at Δx = 0.1 m to 10.5 s, gauges at 2, 3 and
+/// 4 m, no snapshots or pressure probes.
+fn coarse_scene() -> Scene {
     let mut scene = Scene::load("piston_flume").unwrap();
     scene.resolution.dx = 0.1;
     scene.time.t_end = 10.5;
     scene.time.snapshot_interval = 0.0;
     scene.probes.gauges = vec![2.0, 3.0, 4.0];
     scene.probes.pressure.clear();
+    scene
+}
+
+/// One run of the coarse flume, its viscosity coefficient scaled by `1 + eps`: the wave
+/// height and length `(H, λ)` fitted at the gauges over 6–10.5 s.
+fn coarse_run(eps: f64) -> (f64, f64) {
+    let mut scene = coarse_scene();
     scene.water.artificial_viscosity *= 1.0 + eps;
     let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("piston_flume_coarse_{eps:e}"));
     let _ = std::fs::remove_dir_all(&out);
@@ -30,8 +37,7 @@ fn coarse_run(eps: f64) -> (f64, f64, Scene) {
     let records = gauge_records(&csv, &xs, 6.0, 10.5).unwrap();
     // 0.02 s probes: 225 samples per gauge over the window.
     assert!(records.iter().all(|(t, _)| t.len() >= 220));
-    let (h, lambda) = wave_height_and_length(&xs, &records, period).unwrap();
-    (h, lambda, scene)
+    wave_height_and_length(&xs, &records, period).unwrap()
 }
 
 /// Δx = 0.1 m (12 particles over the depth, 34 per wavelength), 10.5 s, gauges at 2, 3 and
@@ -46,8 +52,9 @@ fn coarse_run(eps: f64) -> (f64, f64, Scene) {
 /// (eight such runs, k = 0..7: H −3.5% to +7.4% of linear theory, λ −6.1% to +7.2% of
 /// Stokes; on a branch with issue 3's wall fixes, H −13.9% to +3.1%; see
 /// `docs/validation/piston_waves.md`). The spread is the flow's, not the gauge's: an
-/// interpolated gauge (kernel colour 0.5) gives the same figures to 1.5%. So the members differ only in that factor, `1 + k·1e-12`, k = 0..5,
-/// and the test checks their means, whose spread is the members' over √6.
+/// interpolated gauge (kernel colour 0.5) gives the same figures to 1.5%. So the members
+/// differ only in that factor, `1 + k·1e-12`, k = 0..5, and the test checks their means,
+/// whose spread is the members' over √6.
 ///
 /// Tolerances:
 /// - mean H within 10% of linear theory (0.352 m), the issue's tolerance. Linear theory is
@@ -63,19 +70,19 @@ fn coarse_run(eps: f64) -> (f64, f64, Scene) {
 ///   would fail.
 #[test]
 fn coarse_piston_flume_makes_linear_height_and_stokes_length() {
-    let members: Vec<(f64, f64, Scene)> = std::thread::scope(|s| {
+    let members: Vec<(f64, f64)> = std::thread::scope(|s| {
         let runs: Vec<_> = (0..6)
             .map(|k| s.spawn(move || coarse_run(k as f64 * 1e-12)))
             .collect();
         runs.into_iter().map(|r| r.join().unwrap()).collect()
     });
-    let scene = &members[0].2;
+    let scene = coarse_scene();
     let piston = scene.piston.clone().unwrap();
     let (period, depth, g) = (piston.period, scene.water.depth, 9.81);
     let k = wavenumber(period, depth, g);
     let h_linear = 2.0 * piston.stroke * piston_height_ratio(k, depth);
     let (mut h_sum, mut l_sum) = (0.0, 0.0);
-    for (h, lambda, _) in &members {
+    for (h, lambda) in &members {
         let l_stokes = 2.0 * PI / stokes_wavenumber(period, depth, *h, g);
         println!(
             "member: H = {h:.4} m ({:+.2}% of linear), λ = {lambda:.4} m ({:+.2}% of Stokes)",
