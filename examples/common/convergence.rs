@@ -1,6 +1,6 @@
 //! Observed order of convergence and the resolution an error target needs, from errors
 //! measured at a few resolutions (used by `examples/validation_summary.rs`, tested by
-//! `tests/convergence.rs`).
+//! `tests/it/convergence.rs`).
 //!
 //! A resolution `n` is a number of particles across a case's length scale (so `n ∝ 1/Δx`).
 //! Between two resolutions `n_a < n_b` with errors `e_a`, `e_b` of the same sign, the

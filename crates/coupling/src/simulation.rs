@@ -415,7 +415,7 @@ impl<K: Kernel<D>, const D: usize> SimulationBuilder<K, D> {
     /// `u*_w` in the PPE source, floe-isph). The fluid's wall condition
     /// `P_w = P_i + ρ₀ (g − a_w)·(r_w − r_i)` gets the wall's mean acceleration over the
     /// step, `a_w = (v(t + Δt) − v(t))/Δt`, which makes it the hydrostatic balance of the
-    /// wall's own accelerating frame (tested with a heaving tank, `tests/moving_wall.rs`).
+    /// wall's own accelerating frame (tested with a heaving tank, `tests/it/moving_wall.rs`).
     ///
     /// ```
     /// use floe_coupling::{SimulationBuilder, cases::water_tank};

@@ -85,7 +85,7 @@ pub enum PressureGradient {
 /// no shifting +2.1%, +6.4%. The Martin & Moyce front (20 and 40 across, RMS of Z with the
 /// best release shift) is 3.6% and 5.0% with `C_s = 20`, 5.3% and 6.5% with `C_s = 5`: the
 /// packed surge is slower, closer to the (slow) experiment. `C_s = 5` is not the default
-/// yet: it changes the coarse piston flume (`crates/scenario/tests/piston_flume.rs`,
+/// yet: it changes the coarse piston flume (`crates/scenario/tests/it/piston_flume.rs`,
 /// Δx = 0.1 m) from λ = 3.67 m to 3.33 m (third-order Stokes 3.71 m, linear 3.43 m), and the
 /// flume study that chose its reference was run with `C_s = 20`.
 #[derive(Debug, Clone, Copy, PartialEq)]

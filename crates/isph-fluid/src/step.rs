@@ -677,7 +677,7 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
     /// sliding along it has no divergence. (With the full relative velocity the correction
     /// matrix turned the slip into a source that changes as fluid rows pass over wall rows:
     /// a 0.1 m layer sliding at 2 m/s over a floor grew its vertical speeds from 1.1e-2 to
-    /// 1.5e-2 m/s within 0.4 s; tests/stability.rs.)
+    /// 1.5e-2 m/s within 0.4 s; tests/it/stability.rs.)
     fn source_divergence(
         &mut self,
         x: &[Vector<D>],

@@ -3,7 +3,7 @@
 
 use floe_coupling::cases::{FloatingBox, floating_box};
 
-/// The box of `tests/floating_box.rs` (0.2 m × 0.1 m, 0.6 m wide tank, 0.2 m of water, 20
+/// The box of `tests/it/floating_box.rs` (0.2 m × 0.1 m, 0.6 m wide tank, 0.2 m of water, 20
 /// particles over the depth, Δx = 1 cm) at density ratio 2, released with its bottom on the
 /// floor, for 1 s. With a contact too soft to hold it (`ω_c Δt = 0.2`, scaled by the particle
 /// mass instead of `M / n_c`) it fell through the floor's three wall layers within 0.1 s.

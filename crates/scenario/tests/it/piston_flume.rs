@@ -59,7 +59,7 @@ fn coarse_run(eps: f64) -> (f64, f64) {
 /// Tolerances:
 /// - mean H within 10% of linear theory (0.352 m), the tolerance. Linear theory is
 ///   an upper bound here (H/λ ≈ 0.1), and the gauge reads η to ±Δx/2, a cell quantisation
-///   that averages out of the first harmonic (`tests/analysis.rs`). At Δx = 0.04 m over
+///   that averages out of the first harmonic (`tests/it/analysis.rs`). At Δx = 0.04 m over
 ///   4–8 m a single run measured −2.6%. With the divergence-free PPE source alone
 ///   (`water.density_blend = 0`) a run measured −30%: the water next to the paddle
 ///   compresses instead of lifting the surface.

@@ -9,7 +9,7 @@ use floe_coupling::cases::{
     FloatingBox, FloatingBoxRun, floating_box, heave_period, heave_period_estimate,
 };
 
-/// The floating box of `tests/floating_box.rs` (0.2 m × 0.1 m in a 0.6 m wide tank of
+/// The floating box of `tests/it/floating_box.rs` (0.2 m × 0.1 m in a 0.6 m wide tank of
 /// 0.2 m of water, 20 particles over the depth, free) at density ratio 0.2, released at its
 /// draft rounded to the lattice, for 1.5 s, with at most `iterations` coupling iterations.
 fn light_box(iterations: usize) -> (FloatingBox, floe_coupling::Result<FloatingBoxRun>) {

@@ -3,7 +3,7 @@
 //! exact power law `e = C n^(−p)` (the estimate must recover `p` and `(C/τ)^(1/p)` to rounding),
 //! and errors that rise, change sign or were measured once (no number may be invented).
 
-#[path = "../examples/common/convergence.rs"]
+#[path = "../../examples/common/convergence.rs"]
 mod convergence;
 
 use approx::assert_relative_eq;

@@ -1,0 +1,8 @@
+//! The integration tests of `floe-isph`, one module per subject, built as one test binary
+//! (one link instead of one per file keeps CI's build phase short).
+
+mod dam_break;
+mod hydrostatic;
+mod periodic;
+mod poiseuille;
+mod stability;
