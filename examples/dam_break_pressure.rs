@@ -5,20 +5,22 @@
 //! simulation (`tests/reference/damBreak_DeCourcy2024_sim_plateau.csv`).
 //!
 //! ```text
-//! cargo run --release --example dam_break_pressure -- [N_OVER_H=30] [T_END=7] [AV_ALPHA=0] [OUT_DIR]
+//! cargo run --release --example dam_break_pressure -- [N_OVER_H=30] [T_END=7] [AV_ALPHA=0] [OUT_DIR] [DENSITY_BLEND=0.05]
 //! ```
 //! Writes `pressure_p1.csv` (t*, p* at P1 after every step), `pressure_wall.csv` (t*, p* at
 //! every probe height) and `summary.csv` (resolution, how far the run got, the error that
 //! stopped it if any, wall time), and prints the mean p* over t* ∈ [3.2, 4.5] at each height
 //! beside the references. `AV_ALPHA > 0` switches on the artificial viscosity with velocity
-//! scale `√(g H)`. The plateau at P1 is far below the experiment's (issue 3).
+//! scale `√(g H)`. `DENSITY_BLEND` is the weight of the density-invariant PPE source
+//! (`buchner_params`' 0.05 by default; 0 for the divergence-free source alone). The plateau at
+//! P1 is far below the experiment's (issue 3).
 
 mod common;
 #[path = "common/dam_break_output.rs"]
 mod dam_break_output;
 
-use floe::isph::cases::{buchner, mean_over, reference_points};
-use floe::isph::{ArtificialViscosity, FluidParams};
+use floe::isph::cases::{buchner, buchner_params, mean_over, reference_points};
+use floe::isph::{ArtificialViscosity, PpeSource};
 
 /// Probe heights (m): Buchner's P1, then De Courcy et al.'s three lower sensors.
 const HEIGHTS: [f64; 4] = [0.16, 0.006, 0.03, 0.06];
@@ -28,8 +30,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let t_end: f64 = common::arg(1, "T_END", 7.0)?;
     let alpha: f64 = common::arg(2, "AV_ALPHA", 0.0)?;
     let out = common::out_dir(3, "out/dam_break_pressure")?;
+    let blend: f64 = common::arg(4, "DENSITY_BLEND", 0.05)?;
     let height = 0.6;
-    let mut params = FluidParams::water();
+    let mut params = buchner_params();
+    params.source = if blend > 0.0 {
+        PpeSource::Blend(blend)
+    } else {
+        PpeSource::DivergenceFree
+    };
     if alpha > 0.0 {
         let mut av = ArtificialViscosity::for_depth(9.81, height);
         av.alpha = alpha;

@@ -12,8 +12,8 @@ mod common;
 mod plot;
 
 use floe::isph::cases::{
-    Cost, buchner, front_error, hydrostatic_tank, martin_moyce, mean_over, poiseuille,
-    reference_points, taylor_green,
+    Cost, buchner, buchner_params, front_error, hydrostatic_tank, martin_moyce, mean_over,
+    poiseuille, reference_points, taylor_green,
 };
 use floe::isph::{ConjugateGradient, FluidParams, SparseCholesky};
 use plot::{Panel, Series};
@@ -204,7 +204,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         style: 0,
     }];
     for (k, n) in [20, 30, 40].into_iter().enumerate() {
-        let r = buchner(0.6, n, &[0.16], 7.0, FluidParams::water())?;
+        let r = buchner(0.6, n, &[0.16], 7.0, buchner_params())?;
         let history = r.series(0);
         let (p, a) = plateau_and_arrival(&history);
         let reached = history.last().map_or(0.0, |h| h.0);

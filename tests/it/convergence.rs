@@ -4,10 +4,10 @@
 //! and errors that rise, change sign or were measured once (no number may be invented).
 
 #[path = "../../examples/common/convergence.rs"]
-mod convergence;
+mod estimates;
 
 use approx::assert_relative_eq;
-use convergence::{Need, Point, Trend, need, order, trend};
+use estimates::{Need, Point, Trend, need, order, trend};
 use proptest::prelude::*;
 
 /// Points at resolutions `ns` with errors `errors`.

@@ -3,7 +3,7 @@
 //! error together with its resolution and wall time.
 
 use crate::{
-    Boundary, ConjugateGradient, Divergence, Fluid, FluidParams, Isph, PressureGradient,
+    Boundary, ConjugateGradient, Divergence, Fluid, FluidParams, Isph, PpeSource, PressureGradient,
     PressureSolver, Result,
 };
 use floe_kernel::{CubicSpline, Kernel, ParticleSet, Periodicity, Vector, lattice};
@@ -735,6 +735,33 @@ impl DamBreakPressure {
             return Vec::new();
         }
         self.history.iter().map(|(t, p)| (*t, p[k])).collect()
+    }
+}
+
+/// The fluid parameters of the wall-impact validation ([`buchner`]): water
+/// ([`FluidParams::water`]) with the PPE source blended 5% density-invariant
+/// ([`PpeSource::Blend`]`(0.05)`, the bundled scenes' `water.density_blend`).
+///
+/// The divergence-free source alone (the default) holds no memory of compression: where the
+/// surge turns up the right wall, the particles pressed into the corner raise no pressure of
+/// their own, the no-penetration safeguard takes out their approach velocity instead, and the
+/// wall pressure comes out low. Measured (`dam_break_pressure`, mean p* over t* ∈ [3.2, 4.5],
+/// 30 particles over H): at 0.006 / 0.03 / 0.06 / 0.16 m above the floor 0.899 / 0.813 /
+/// 0.622 / 0.112 with the divergence-free source, 1.137 / 1.035 / 0.805 / 0.213 with this
+/// blend, against De Courcy et al. (2024)'s converged simulation 1.05 / 0.98 / 0.85 / 0.31.
+/// At 20 over H the divergence-free run loses a particle through the floor at t* = 4.52;
+/// the blend runs to t* = 7. A weight of 0.3 or more is worse (0.5 blows up).
+///
+/// ```
+/// use floe_isph::{FluidParams, PpeSource, cases::buchner_params};
+/// let p = buchner_params();
+/// assert_eq!(p.source, PpeSource::Blend(0.05));
+/// assert_eq!(p.rest_density, FluidParams::<2>::water().rest_density);
+/// ```
+pub fn buchner_params() -> FluidParams<2> {
+    FluidParams {
+        source: PpeSource::Blend(0.05),
+        ..FluidParams::water()
     }
 }
 

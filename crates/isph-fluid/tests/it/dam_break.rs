@@ -1,7 +1,11 @@
-//! Dam break of a square column (n² = 1) against Martin & Moyce (1952).
+//! Dam breaks: a square column (n² = 1) against Martin & Moyce (1952), and the standard
+//! column's wall pressure (Buchner 2002) against a converged simulation.
 
+use approx::assert_relative_eq;
 use floe_isph::FluidParams;
-use floe_isph::cases::{front_error, martin_moyce, reference_points};
+use floe_isph::cases::{
+    buchner, buchner_params, front_error, martin_moyce, mean_over, reference_points,
+};
 
 /// Reference `(T, Z)` from `tests/reference/damBreak_MartinMoyce1952_n2eq1_front.csv`.
 fn reference() -> Vec<(f64, f64)> {
@@ -45,4 +49,45 @@ fn martin_moyce_surge_front() {
     );
     assert!(best <= 0.10, "surge front RMS error {best}");
     assert!(e_max <= 1.01 * e0, "energy grew from {e0} to {e_max} J");
+}
+
+/// `(y, mean p*)` of De Courcy et al. (2024)'s converged simulation from
+/// `tests/reference/damBreak_DeCourcy2024_sim_plateau.csv`.
+fn de_courcy() -> Vec<(f64, f64)> {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../tests/reference/damBreak_DeCourcy2024_sim_plateau.csv"
+    );
+    reference_points(&std::fs::read_to_string(path).unwrap())
+}
+
+/// The standard dam break (Buchner 2002) at 20 particles over H (the CI resolution) with
+/// [`buchner_params`]: the run reaches t* = 7 (past the impact, the run-up and the plunging
+/// jet's fall), and the right-wall pressure near the floor, mean p* over t* ∈ [3.2, 4.5] at
+/// 0.006, 0.03 and 0.06 m, is within 15% (the issue's plateau tolerance) of De Courcy et
+/// al. (2024)'s converged simulation (H/400; its digitisation is good to about ±0.03).
+/// Measured: +3%, +3%, −4%. With the divergence-free source alone the same run stops at
+/// t* = 4.52 (a particle through the floor) and is 22–33% low at these heights. Buchner's P1
+/// (0.16 m) is not asserted: there every resolution is far below the experiment (issue 3;
+/// `docs/validation/README.md`).
+#[test]
+fn buchner_wall_pressure_near_the_floor() {
+    let reference = de_courcy();
+    let heights = [0.006, 0.03, 0.06];
+    let r = buchner(0.6, 20, &heights, 7.0, buchner_params()).unwrap();
+    assert!(r.stopped.is_none(), "stopped: {:?}", r.stopped);
+    let reached = r.history.last().map_or(0.0, |h| h.0);
+    assert_relative_eq!(reached, 7.0, max_relative = 1e-9);
+    for (k, y) in heights.iter().enumerate() {
+        let ours = mean_over(&r.series(k), 3.2..=4.5);
+        let (_, theirs) = *reference
+            .iter()
+            .find(|(h, _)| (h - y).abs() < 1e-9)
+            .expect("reference height");
+        println!(
+            "Buchner 20 over H, y = {y} m: mean p* {ours:.3} against {theirs:.3} ({:+.1}%)",
+            100.0 * (ours / theirs - 1.0)
+        );
+        assert_relative_eq!(ours, theirs, max_relative = 0.15);
+    }
 }
