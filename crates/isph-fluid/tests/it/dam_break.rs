@@ -7,11 +7,11 @@ use floe_isph::cases::{
     buchner, buchner_params, front_error, martin_moyce, mean_over, reference_points,
 };
 
-/// Reference `(T, Z)` from `tests/reference/damBreak_MartinMoyce1952_n2eq1_front.csv`.
-fn reference() -> Vec<(f64, f64)> {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../tests/reference/damBreak_MartinMoyce1952_n2eq1_front.csv"
+/// The points of `tests/reference/<name>` (see `reference_points`).
+fn reference(name: &str) -> Vec<(f64, f64)> {
+    let path = format!(
+        "{}/../../tests/reference/{name}",
+        env!("CARGO_MANIFEST_DIR")
     );
     reference_points(&std::fs::read_to_string(path).unwrap())
 }
@@ -26,7 +26,7 @@ fn reference() -> Vec<(f64, f64)> {
 /// blew up at T ≈ 2 with its energy multiplied.
 #[test]
 fn martin_moyce_surge_front() {
-    let reference = reference();
+    let reference = reference("damBreak_MartinMoyce1952_n2eq1_front.csv");
     let (mut e0, mut e_max) = (None, f64::MIN);
     let r = martin_moyce(0.2, 20, 3.35, FluidParams::water(), |_, f| {
         let p = &f.particles;
@@ -51,16 +51,6 @@ fn martin_moyce_surge_front() {
     assert!(e_max <= 1.01 * e0, "energy grew from {e0} to {e_max} J");
 }
 
-/// `(y, mean p*)` of De Courcy et al. (2024)'s converged simulation from
-/// `tests/reference/damBreak_DeCourcy2024_sim_plateau.csv`.
-fn de_courcy() -> Vec<(f64, f64)> {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../tests/reference/damBreak_DeCourcy2024_sim_plateau.csv"
-    );
-    reference_points(&std::fs::read_to_string(path).unwrap())
-}
-
 /// The standard dam break (Buchner 2002) at 20 particles over H (the CI resolution) with
 /// [`buchner_params`]: the run reaches t* = 7 (past the impact, the run-up and the plunging
 /// jet's fall), and the right-wall pressure near the floor, mean p* over t* ∈ [3.2, 4.5] at
@@ -72,7 +62,8 @@ fn de_courcy() -> Vec<(f64, f64)> {
 /// `docs/validation/README.md`).
 #[test]
 fn buchner_wall_pressure_near_the_floor() {
-    let reference = de_courcy();
+    // (y, mean p*) of De Courcy et al.'s converged simulation.
+    let reference = reference("damBreak_DeCourcy2024_sim_plateau.csv");
     let heights = [0.006, 0.03, 0.06];
     let r = buchner(0.6, 20, &heights, 7.0, buchner_params()).unwrap();
     assert!(r.stopped.is_none(), "stopped: {:?}", r.stopped);
