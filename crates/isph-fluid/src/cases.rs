@@ -750,7 +750,9 @@ impl DamBreakPressure {
 /// 0.622 / 0.112 with the divergence-free source, 1.137 / 1.035 / 0.805 / 0.213 with this
 /// blend, against De Courcy et al. (2024)'s converged simulation 1.05 / 0.98 / 0.85 / 0.31.
 /// At 20 over H the divergence-free run loses a particle through the floor at t* = 4.52;
-/// the blend runs to t* = 7. A weight of 0.3 or more is worse (0.5 blows up).
+/// the blend runs to t* = 7 (in 10 of 12 runs perturbed at round-off; the other two throw a
+/// particle of the run-up jet out of the top of the domain at t* = 5.2). A weight of 0.3 or
+/// more is worse (0.5 blows up).
 ///
 /// ```
 /// use floe_isph::{FluidParams, PpeSource, cases::buchner_params};
