@@ -33,10 +33,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let blend: f64 = common::arg(4, "DENSITY_BLEND", 0.05)?;
     let height = 0.6;
     let mut params = buchner_params();
-    params.source = if blend > 0.0 {
-        PpeSource::Blend(blend)
-    } else {
+    // 0 is the divergence-free source; anything else is checked by `FluidParams::validate`.
+    params.source = if blend == 0.0 {
         PpeSource::DivergenceFree
+    } else {
+        PpeSource::Blend(blend)
     };
     if alpha > 0.0 {
         let mut av = ArtificialViscosity::for_depth(9.81, height);
