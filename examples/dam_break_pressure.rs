@@ -30,9 +30,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let t_end: f64 = common::arg(1, "T_END", 7.0)?;
     let alpha: f64 = common::arg(2, "AV_ALPHA", 0.0)?;
     let out = common::out_dir(3, "out/dam_break_pressure")?;
-    let blend: f64 = common::arg(4, "DENSITY_BLEND", 0.05)?;
-    let height = 0.6;
     let mut params = buchner_params();
+    let default_blend = match params.source {
+        PpeSource::Blend(a) => a,
+        _ => 0.0,
+    };
+    let blend: f64 = common::arg(4, "DENSITY_BLEND", default_blend)?;
+    let height = 0.6;
     // 0 is the divergence-free source; anything else is checked by `FluidParams::validate`.
     params.source = if blend == 0.0 {
         PpeSource::DivergenceFree

@@ -62,9 +62,9 @@ fn martin_moyce_surge_front() {
 /// thrown out of the top of the domain). So the test runs six members (k = 0..5) and checks
 /// that each gets past the averaging window (t* ≥ 4.5) and that their mean at each height is
 /// within 15% (the issue's plateau tolerance) of the converged simulation. Measured: 1.039,
-/// 0.974, 0.791 against 1.05, 0.98, 0.85 (−1.0%, −0.7%, −7.0%); 12 s on 2 threads. With the divergence-free
-/// source alone the first member stops at t* = 4.52 (a particle through the floor) and reads
-/// 22–33% low. Buchner's P1 (0.16 m) is not asserted: there every resolution is far below the
+/// 0.974, 0.791 against 1.05, 0.98, 0.85 (−1.0%, −0.7%, −7.0%); 12 s on 2 threads. With the
+/// divergence-free source alone the first member stops at t* = 4.52 (a particle through the
+/// floor) and reads 22–33% low. Buchner's P1 (0.16 m) is not asserted: there every resolution is far below the
 /// experiment (issue 3; `docs/validation/README.md`).
 #[test]
 fn buchner_wall_pressure_near_the_floor() {
