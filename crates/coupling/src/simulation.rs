@@ -1429,8 +1429,8 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
         Ok((on_solids, on_fluid))
     }
 
-    /// Runs until `t_end`, calling each observer after every step; the last step is
-    /// shortened to land on `t_end`. Returns the number of steps taken.
+    /// Runs until `t_end`, calling each observer after every step; the last steps are evened
+    /// out to land on `t_end` ([`floe_isph::landing_step`]). Returns the number of steps taken.
     ///
     /// # Errors
     /// As [`step`](Self::step); [`Error::InvalidParameter`] for a non-finite `t_end`;
@@ -1447,18 +1447,10 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
         // Stop within a relative 1e-12 of the end (no step of round-off size).
         while self.time < t_end * (1.0 - 1e-12) - f64::MIN_POSITIVE {
             let (mut dt, mut limit) = self.next_dt();
-            let remaining = t_end - self.time;
-            if dt >= remaining {
-                dt = remaining;
-                limit = DtLimit::EndTime;
-            } else if 2.0 * dt > remaining {
-                // The last two steps share what is left, so that neither is much shorter
-                // than the stable step: a step of a small fraction of it kicks the fluid (the
-                // density-invariant part of the PPE source scales as 1/Δt²; measured: the
-                // still seed scene's last step, 2.6e-4 s after steps of 0.01 s, took the
-                // fluid's kinetic energy from 6.5 to 129 J/m and its largest speed from 0.3
-                // to 1.8 m/s).
-                dt = 0.5 * remaining;
+            // The last steps even out to land on the end (`floe_isph::landing_step`).
+            let landed = floe_isph::landing_step(dt, t_end - self.time);
+            if landed < dt {
+                dt = landed;
                 limit = DtLimit::EndTime;
             }
             let report = self.step_dt(dt, limit)?;

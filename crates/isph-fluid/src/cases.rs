@@ -105,7 +105,7 @@ fn run_to<const D: usize>(
     let start = Instant::now();
     let mut wall_pressure = vec![0.0; walls.map_or(0, |w| w.len())];
     while isph.time() < t_end * (1.0 - 1e-12) {
-        let dt = isph.stable_dt(fluid).min(t_end - isph.time());
+        let dt = crate::landing_step(isph.stable_dt(fluid), t_end - isph.time());
         match walls {
             Some(w) => {
                 let mut b = [Boundary {

@@ -170,6 +170,40 @@ impl Default for TimeStepControl {
     }
 }
 
+/// The step to take towards an end time `remaining` seconds away, with `stable` the stable
+/// step: `stable` while the end is [`LANDING_STEPS`] or more stable steps away, then
+/// `remaining / n` with `n = ⌈remaining / stable⌉`, so that the run lands on the end in equal
+/// steps, none shorter than `LANDING_STEPS / (LANDING_STEPS + 1)` of the step before while
+/// the stable step holds (instead of ending on whatever fraction of a step is left).
+///
+/// A short step kicks the fluid: the density-invariant part of the PPE source (eq. 7 with
+/// [`PpeSource::DensityInvariant`] or [`PpeSource::Blend`]) scales as `1/Δt²`, so the
+/// pressure of a step `k` times shorter than the last is about `k²` times larger and the
+/// velocity correction `k` times. Measured: the still seed scene's last step, 2.6e-4 s after
+/// steps of 0.01 s, took the fluid's kinetic energy from 6.5 to 129 J/m and its largest speed
+/// from 0.3 to 1.8 m/s; the Buchner dam break at 20 over H, ending on a step 30 times shorter
+/// than the one before, read a wall pressure of −237 ρgH (−1.18 ρgH where the last two steps
+/// shared what was left, against about +0.5 before and after).
+///
+/// ```
+/// use floe_isph::landing_step;
+/// assert_eq!(landing_step(0.01, 0.5), 0.01);
+/// assert_eq!(landing_step(0.01, 0.004), 0.004);
+/// assert!((landing_step(0.01, 0.0104) - 0.0052).abs() < 1e-15);
+/// assert!((landing_step(0.01, 0.0995) - 0.00995).abs() < 1e-15);
+/// ```
+pub fn landing_step(stable: f64, remaining: f64) -> f64 {
+    if remaining >= LANDING_STEPS * stable {
+        return stable;
+    }
+    // The relative 1e-12 keeps a whole number of steps whole despite round-off.
+    let n = (remaining / stable * (1.0 - 1e-12)).ceil().max(1.0);
+    remaining / n
+}
+
+/// How many stable steps before the end [`landing_step`] starts to even out the steps.
+pub const LANDING_STEPS: f64 = 10.0;
+
 /// Everything the projection step needs to know about the fluid and its numerics.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FluidParams<const D: usize> {
