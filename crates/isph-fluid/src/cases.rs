@@ -10,6 +10,11 @@ use floe_kernel::{CubicSpline, Kernel, ParticleSet, Periodicity, Vector, lattice
 use std::f64::consts::PI;
 use std::time::Instant;
 
+mod standing_wave;
+pub use standing_wave::{
+    StandingWave, period_of, standing_wave, standing_wave_period, wave_params,
+};
+
 /// Cost of a case run: size, steps and wall time.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Cost {

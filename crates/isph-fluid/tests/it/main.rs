@@ -6,3 +6,4 @@ mod hydrostatic;
 mod periodic;
 mod poiseuille;
 mod stability;
+mod waves;

@@ -169,3 +169,22 @@ proptest! {
         let _ = Scene::from_toml(&text, "fuzz");
     }
 }
+
+/// The water of every bundled wave scene is `floe_isph::cases::wave_params`, the water the
+/// fluid's standing-wave dispersion test (`floe-isph`, `tests/it/waves.rs`) validates.
+#[test]
+fn bundled_wave_scenes_use_the_validated_wave_water() {
+    for name in ["piston_flume", "seed_wave_ice"] {
+        let scene = Scene::load(name).unwrap();
+        let reference = floe_isph::cases::wave_params(scene.water.depth);
+        let built = scene.build().unwrap();
+        let params = built.simulation.isph().params();
+        assert_eq!(params.source, reference.source, "{name}");
+        assert_eq!(
+            params.artificial_viscosity, reference.artificial_viscosity,
+            "{name}"
+        );
+        assert_eq!(params.viscosity, reference.viscosity, "{name}");
+        assert_eq!(params.shifting, reference.shifting, "{name}");
+    }
+}
