@@ -1,7 +1,7 @@
 //! The fluid's validation study: every case at several resolutions, error against
 //! resolution and wall time, written to `docs/validation/isph.md` and `isph.csv`, with the
 //! plots `isph_hydrostatic.png`, `isph_taylor_green.png`, `isph_poiseuille.png`,
-//! `isph_dam_break.png` and `isph_buchner_p1.png`.
+//! `isph_standing_wave.png`, `isph_dam_break.png` and `isph_buchner_p1.png`.
 //!
 //! ```text
 //! cargo run --release --example isph_validation -- [OUT_DIR=docs/validation]
@@ -13,7 +13,7 @@ mod plot;
 
 use floe::isph::cases::{
     Cost, buchner, buchner_params, front_error, hydrostatic_tank, martin_moyce, mean_over,
-    poiseuille, reference_points, taylor_green,
+    poiseuille, reference_points, standing_wave, taylor_green, wave_params,
 };
 use floe::isph::{ConjugateGradient, FluidParams, SparseCholesky};
 use plot::{Panel, Series};
@@ -25,6 +25,13 @@ const TAYLOR_GREEN: &str = "Taylor–Green Re = 100, t ≤ 1";
 const POISEUILLE: &str = "Poiseuille (Morris 1997), steady";
 const MARTIN_MOYCE: &str = "dam break, Martin & Moyce (1952) front, T ≤ 3.3";
 const BUCHNER: &str = "dam break, Buchner (2002) P1 plateau, t* ∈ [3.2, 4.5]";
+const STANDING: [&str; 3] = [
+    "standing wave (d = 1.2 m, λ = 3.428 m), mode 1, 8 periods",
+    "standing wave (d = 1.2 m, λ = 3.428 m), mode 2, 8 periods",
+    "standing wave, interior part 2 e₂ − e₁ (progressive-wave dispersion)",
+];
+const DE_COURCY: &str =
+    "dam break, P1 plateau against De Courcy et al. (2024)'s H/400 simulation, t* ∈ [3.2, 4.5]";
 
 /// The mean of `p*` over `t* ∈ [3.2, 4.5]` and the first `t*` with `p* > 0.1` (the surge's
 /// arrival at the probe) of a pressure history.
@@ -176,6 +183,58 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         });
     }
 
+    for n in [15, 30, 60] {
+        let dx = 1.2 / n as f64;
+        let runs = [1, 2].map(|mode| {
+            standing_wave(
+                mode as f64 * 3.428 / 2.0,
+                1.2,
+                0.02,
+                mode,
+                n,
+                8.0,
+                wave_params(1.2),
+            )
+        });
+        let [one, two] = runs;
+        let (one, two) = (one?, two?);
+        let errors = [one.period_error(), two.period_error()];
+        for (k, r) in [&one, &two].into_iter().enumerate() {
+            rows.push(Row {
+                case: STANDING[k],
+                resolution: format!(
+                    "{n} over depth, Δx = {:.0} mm, error {:+.2}%",
+                    dx * 1e3,
+                    100.0 * errors[k]
+                ),
+                n,
+                solver: None,
+                measure: "|period error| against linear theory",
+                error: errors[k].abs(),
+                cost: r.cost,
+            });
+        }
+        let interior: f64 = 2.0 * errors[1] - errors[0];
+        rows.push(Row {
+            case: STANDING[2],
+            resolution: format!(
+                "{n} over depth, Δx = {:.0} mm, error {:+.2}%",
+                dx * 1e3,
+                100.0 * interior
+            ),
+            n,
+            solver: None,
+            measure: "|period error| against linear theory",
+            error: interior.abs(),
+            cost: Cost {
+                fluid_particles: one.cost.fluid_particles + two.cost.fluid_particles,
+                boundary_particles: one.cost.boundary_particles + two.cost.boundary_particles,
+                steps: one.cost.steps + two.cost.steps,
+                wall_seconds: one.cost.wall_seconds + two.cost.wall_seconds,
+            },
+        });
+    }
+
     let reference = |name: &str| -> Result<Vec<(f64, f64)>, std::io::Error> {
         Ok(reference_points(&std::fs::read_to_string(
             Path::new("tests/reference").join(name),
@@ -196,36 +255,48 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             cost: r.cost,
         });
     }
+    // P1 against the experiment and against a converged simulation of the same 2-D flow.
     let experiment = reference("damBreak_Buchner2002_exp_P1.csv")?;
-    let (plateau, arrival) = plateau_and_arrival(&experiment);
-    let mut pressure_series = vec![Series {
-        name: "experiment (Buchner 2002)".into(),
-        points: experiment.clone(),
-        style: 0,
-    }];
+    let simulation = reference("damBreak_DeCourcy2024_sim_P4.csv")?;
+    let references = [(BUCHNER, &experiment), (DE_COURCY, &simulation)]
+        .map(|(case, points)| (case, plateau_and_arrival(points)));
+    // The runs first, the references drawn over them.
+    let mut pressure_series = Vec::new();
     for (k, n) in [20, 30, 40].into_iter().enumerate() {
         let r = buchner(0.6, n, &[0.16], 7.0, buchner_params())?;
         let history = r.series(0);
         let (p, a) = plateau_and_arrival(&history);
         let reached = history.last().map_or(0.0, |h| h.0);
-        rows.push(Row {
-            case: BUCHNER,
-            resolution: format!(
-                "{n} over H, arrival {:+.2} in t*, reached t* = {reached:.2}",
-                a - arrival
-            ),
-            n,
-            solver: None,
-            measure: "relative error of mean p*",
-            error: (p - plateau).abs() / plateau,
-            cost: r.cost,
-        });
+        for &(case, (plateau, arrival)) in &references {
+            rows.push(Row {
+                case,
+                resolution: format!(
+                    "{n} over H, arrival {:+.2} in t*, reached t* = {reached:.2}",
+                    a - arrival
+                ),
+                n,
+                solver: None,
+                measure: "relative error of mean p*",
+                error: (p - plateau).abs() / plateau,
+                cost: r.cost,
+            });
+        }
         pressure_series.push(Series {
             name: format!("{n} over H"),
             points: history,
-            style: k + 1,
+            style: k + 2,
         });
     }
+    pressure_series.push(Series {
+        name: "experiment (Buchner 2002)".into(),
+        points: experiment,
+        style: 0,
+    });
+    pressure_series.push(Series {
+        name: "simulation, H/400 (De Courcy et al. 2024)".into(),
+        points: simulation,
+        style: 1,
+    });
 
     let mut md = String::from(
         "# Incompressible fluid (floe-isph): validation\n\n\
@@ -260,9 +331,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
          ![Taylor–Green Re = 100: worst kinetic-energy error against wall time and \
          resolution](isph_taylor_green.png)\n\n\
          ![Poiseuille: profile error against wall time and resolution](isph_poiseuille.png)\n\n\
+         ![Standing waves at the paper's depth and wavelength: period error against wall \
+         time and resolution](isph_standing_wave.png)\n\n\
          ![Dam breaks: Martin & Moyce front RMS error and Buchner plateau error against wall \
          time and resolution](isph_dam_break.png)\n\n\
-         ![Buchner dam break: pressure at P1 over the experiment](isph_buchner_p1.png)\n",
+         ![Buchner dam break: pressure at P1 over the experiment and De Courcy et al.'s \
+         simulation](isph_buchner_p1.png)\n",
     );
     std::fs::write(out.join("isph.md"), md)?;
     common::write_csv(
@@ -325,6 +399,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         None,
     )?;
     case_plot(
+        &out.join("isph_standing_wave.png"),
+        "Standing waves, d = 1.2 m, λ = 3.428 m",
+        "|period error|",
+        "particles over the depth",
+        &[
+            ("mode 1, 15/30/60", points(&rows, STANDING[0], None)),
+            ("mode 2, 15/30/60", points(&rows, STANDING[1], None)),
+            ("interior 2e₂ − e₁", points(&rows, STANDING[2], None)),
+        ],
+        None,
+    )?;
+    case_plot(
         &out.join("isph_dam_break.png"),
         "Dam breaks",
         "relative error",
@@ -335,6 +421,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 points(&rows, MARTIN_MOYCE, None),
             ),
             ("Buchner P1 plateau, 20/30/40", points(&rows, BUCHNER, None)),
+            (
+                "P1 plateau against De Courcy, 20/30/40",
+                points(&rows, DE_COURCY, None),
+            ),
         ],
         None,
     )?;
