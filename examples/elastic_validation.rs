@@ -14,7 +14,9 @@ use floe::elastic::cases::{
     PLATE_LENGTH, PLATE_THICKNESS, PlateRun, cantilever_sag, ice_floe, oscillating_plate,
     plate_material,
 };
-use floe::elastic::{ElasticParams, Material, NeoHookean, SaintVenantKirchhoff, Structure};
+use floe::elastic::{
+    ElasticParams, GradientOrder, Material, NeoHookean, SaintVenantKirchhoff, Structure,
+};
 use std::fmt::Write;
 
 /// One line of the CSV.
@@ -122,6 +124,29 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 &r,
             ));
             alpha_runs.push((alpha, r));
+        }
+    }
+    // 2b. The quadratic gradient without hourglass control, against the linear one.
+    println!("gradient order ...");
+    let mut gradient_runs = Vec::new();
+    for n in [4, 6, 8, 10, 12] {
+        for gradient in [GradientOrder::Linear, GradientOrder::Quadratic] {
+            let params = ElasticParams {
+                hourglass: 0.0,
+                gradient,
+                ..undamped()
+            };
+            let r = oscillating_plate(n, 0.01, svk(), params, 3.0, 100)?;
+            let name = match gradient {
+                GradientOrder::Linear => "linear",
+                GradientOrder::Quadratic => "quadratic",
+            };
+            rows.push(period_row(
+                "plate V_f=0.01",
+                format!("{name} gradient alpha=0 beta=0"),
+                &r,
+            ));
+            gradient_runs.push((name, r));
         }
     }
     // 3. Kelvin–Voigt coefficient: energy left after 5 periods, and the period.
@@ -391,6 +416,32 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             100.0 * (r.period / r.theory_period - 1.0),
             r.energy_drift,
             r.min_distance
+        )?;
+    }
+    writeln!(
+        md,
+        "\n## Gradient order without hourglass control (V_f = 0.01, α = 0, no damping, 3 periods)\n\n\
+         The linear gradient `g_ab = V⁰_b L_a ∇⁰_a W_ab` is exact for linear fields only; at the \
+         plate's surfaces, where the support is one-sided, it misreads the strain of bending. \
+         `GradientOrder::Quadratic` (the linear part of a quadratic MLS fit) is exact for \
+         quadratic fields, surfaces included; its sub-step is shorter by the ratio of the \
+         largest `Σ_b |g_ab|` (the sub-step column).\n"
+    )?;
+    writeln!(
+        md,
+        "| across | gradient | period error | energy drift | min distance / Δx | sub-steps | wall (s) |"
+    )?;
+    writeln!(md, "|---|---|---|---|---|---|---|")?;
+    for (name, r) in &gradient_runs {
+        writeln!(
+            md,
+            "| {} | {name} | {:+.2}% | {:.1e} | {:.3} | {} | {:.2} |",
+            r.n_across,
+            100.0 * (r.period / r.theory_period - 1.0),
+            r.energy_drift,
+            r.min_distance,
+            r.cost.substeps,
+            r.cost.wall_seconds
         )?;
     }
     writeln!(

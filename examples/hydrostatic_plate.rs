@@ -5,9 +5,12 @@
 //! dry under the same load.
 //!
 //! ```text
-//! cargo run --release --example hydrostatic_plate -- [N_THICK=3,4,6] [RELAXATION=0.2] [T_END=0.5] [OUT_DIR] [ITERATIONS=1]
+//! cargo run --release --example hydrostatic_plate -- [N_THICK=3,4,6] [RELAXATION=0.2] [T_END=0.5] [OUT_DIR] [ITERATIONS=1] [GRADIENT=linear] [ALPHA=5]
 //! ```
-//! `N_THICK` is a comma-separated list of particles through the plate. Writes
+//! `N_THICK` is a comma-separated list of particles through the plate; `GRADIENT` the
+//! plate's reference gradient, `linear` or `quadratic` (`floe_elastic::GradientOrder`),
+//! `ALPHA` its hourglass coefficient. `T_END = 0` relaxes only the dry plate (the solid's
+//! own error, in seconds instead of minutes) and writes `dry.csv`. Otherwise it writes
 //! `deflection_<n>.csv` (t, mid-span deflection at the step's end and its mean over the
 //! step's solid sub-steps, interface force over the column's weight, solid sub-steps) per
 //! resolution and `summary.csv` (resolution, mean deflection, error, the dry plate's
@@ -18,6 +21,7 @@
 mod common;
 
 use floe::coupling::cases::{HydrostaticPlate, dry_plate_deflection, hydrostatic_plate};
+use floe::elastic::{ElasticParams, GradientOrder};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let list: String = common::arg(0, "N_THICK", "3,4,6".to_string())?;
@@ -25,19 +29,46 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let t_end: f64 = common::arg(2, "T_END", 0.5)?;
     let out = common::out_dir(3, "out/hydrostatic_plate")?;
     let coupling_iterations: usize = common::arg(4, "ITERATIONS", 1)?;
+    let gradient = match common::arg(5, "GRADIENT", "linear".to_string())?.as_str() {
+        "linear" => GradientOrder::Linear,
+        "quadratic" => GradientOrder::Quadratic,
+        other => return Err(format!("GRADIENT = '{other}': use linear or quadratic").into()),
+    };
+    let hourglass: f64 = common::arg(6, "ALPHA", 5.0)?;
     let theory = HydrostaticPlate::theory();
     let mut summary = Vec::new();
+    let mut dry_rows = Vec::new();
     for n in list.split(',') {
         let n_thick: usize = n.trim().parse()?;
-        let run = hydrostatic_plate(&HydrostaticPlate {
+        let case = HydrostaticPlate {
             n_thick,
             t_end,
             relaxation,
             coupling_iterations,
-        })?;
+            solid: ElasticParams {
+                gradient,
+                hourglass,
+                ..ElasticParams::default()
+            },
+        };
+        let start = std::time::Instant::now();
+        let dry = dry_plate_deflection(&case)?;
+        if t_end == 0.0 {
+            let wall = start.elapsed().as_secs_f64();
+            println!(
+                "{n_thick} across, {gradient:?} gradient, α = {hourglass}: dry plate {dry:.4e} m \
+                 ({:+.2}% from theory), {wall:.1} s",
+                100.0 * (dry / theory - 1.0)
+            );
+            dry_rows.push(format!(
+                "{n_thick},{gradient:?},{hourglass},{dry:.6e},{theory:.6e},{:.5},{wall:.2}",
+                dry / theory - 1.0
+            ));
+            continue;
+        }
+        let run = hydrostatic_plate(&case)?;
         let mean = run.mean_deflection(0.25, 0.5);
         let error = mean / theory - 1.0;
-        let dry = dry_plate_deflection(n_thick)?;
         println!(
             "{n_thick} across (Δx = {:.4} m, {} fluid, {} plate particles): mean deflection \
              {mean:.4e} m vs {theory:.4e} m ({:+.2}%), dry plate {dry:.4e} m ({:+.2}% from \
@@ -70,6 +101,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             run.samples.len(),
             run.wall_seconds
         ));
+    }
+    if t_end == 0.0 {
+        return Ok(common::write_csv(
+            &out.join("dry.csv"),
+            "n_thick,gradient,alpha,dry_deflection,theory,relative_error,wall_s",
+            dry_rows,
+        )?);
     }
     common::write_csv(
         &out.join("summary.csv"),

@@ -459,6 +459,9 @@ pub struct HydrostaticPlate {
     pub relaxation: f64,
     /// Most coupling iterations per step ([`CouplingIterations`]; 1: explicit coupling).
     pub coupling_iterations: usize,
+    /// The plate's numerical parameters; the case sets their gravity (`−9.81` m/s²
+    /// vertically) and, for the dry plate, their background damping.
+    pub solid: ElasticParams<2>,
 }
 
 /// Span, thickness, water depth and clamp length (m) of [`HydrostaticPlate`].
@@ -565,9 +568,9 @@ impl<K: Kernel<2>> Observer<K, 2> for PlateRecorder {
     }
 }
 
-/// The plate of [`HydrostaticPlate`] at `n_thick` particles across: Saint-Venant–Kirchhoff
-/// (`E = 67.5 GPa`, `ν = 0.3`, `ρ_s = 2700 kg/m³`), the default [`ElasticParams`] with
-/// gravity and the background damping `damping` (1/s), M4 kernel `h = 1.3 Δx`, particles at
+/// The plate of a [`HydrostaticPlate`] case at its `n_thick` particles across:
+/// Saint-Venant–Kirchhoff (`E = 67.5 GPa`, `ν = 0.3`, `ρ_s = 2700 kg/m³`), the case's
+/// [`ElasticParams`] with gravity and the background damping `damping` (1/s), M4 kernel `h = 1.3 Δx`, particles at
 /// `x < 0` and `x > L` (three spacings each side) clamped, and the particles within half a
 /// spacing of mid-span.
 struct ClampedPlate {
@@ -578,7 +581,8 @@ struct ClampedPlate {
 }
 
 impl ClampedPlate {
-    fn new(n_thick: usize, damping: f64) -> Result<Self> {
+    fn new(case: &HydrostaticPlate, damping: f64) -> Result<Self> {
+        let n_thick = case.n_thick;
         let (l, thick, _) = PLATE;
         let bad = || crate::Error::InvalidParameter {
             name: "n_thick",
@@ -601,7 +605,8 @@ impl ClampedPlate {
         let kernel = CubicSpline::<2>::new(1.3 * dx).map_err(|_| bad())?;
         let params = ElasticParams {
             background_damping: damping,
-            ..ElasticParams::with_gravity()
+            gravity: Vector::<2>::new(0.0, -9.81),
+            ..case.solid
         };
         let mut body = ElasticBody::from_lattice(points, dx, model, kernel, params)
             .map_err(structure_error(0))?;
@@ -623,8 +628,8 @@ impl ClampedPlate {
     }
 }
 
-/// The dry plate's mid-span deflection (m): the plate of [`hydrostatic_plate`] at `n_thick`
-/// particles across, without water, under its weight and the column's hydrostatic pressure
+/// The dry plate's mid-span deflection (m): the plate of [`hydrostatic_plate`] for `case`
+/// (its `n_thick` and solid parameters), without water, under its weight and the column's hydrostatic pressure
 /// `ρ_f g H` as forces `ρ_f g H Δx` on its top particles between the clamps, relaxed to rest
 /// by dynamic relaxation (background damping `γ = ω₁`, about half critical, for 6 periods of
 /// the first clamped–clamped mode `ω₁ = 22.37 √(D/(ρ_s t L⁴))`). The same solid under the
@@ -633,12 +638,12 @@ impl ClampedPlate {
 ///
 /// # Errors
 /// `n_thick < 3`; any error of the body.
-pub fn dry_plate_deflection(n_thick: usize) -> Result<f64> {
+pub fn dry_plate_deflection(case: &HydrostaticPlate) -> Result<f64> {
     let (l, thick, depth) = PLATE;
     let material = HydrostaticPlate::material();
     let bending = material.plate_modulus() * thick.powi(3) / 12.0;
     let omega = 22.37 * (bending / (material.density * thick * l.powi(4))).sqrt();
-    let mut plate = ClampedPlate::new(n_thick, omega)?;
+    let mut plate = ClampedPlate::new(case, omega)?;
     let load = 1000.0 * 9.81 * depth * plate.dx;
     let top = -0.5 * plate.dx;
     for (f, x) in plate
@@ -661,8 +666,8 @@ pub fn dry_plate_deflection(n_thick: usize) -> Result<f64> {
     Ok(plate.deflection())
 }
 
-/// Runs the hydrostatic plate: the plate (Saint-Venant–Kirchhoff, the default
-/// [`ElasticParams`] with hourglass control, Kelvin–Voigt damping and gravity, M4 kernel
+/// Runs the hydrostatic plate: the plate (Saint-Venant–Kirchhoff, the case's
+/// [`ElasticParams`] with gravity, M4 kernel
 /// `h = 1.3 Δx`) is the tank's floor, its particles at `x < 0` and `x > L` (three spacings
 /// each side, under the tank's side walls of three layers) clamped; water at rest (pressure
 /// 0) with the artificial viscosity of [`ArtificialViscosity::for_depth`]. The plate advances
@@ -674,7 +679,7 @@ pub fn dry_plate_deflection(n_thick: usize) -> Result<f64> {
 pub fn hydrostatic_plate(case: &HydrostaticPlate) -> Result<HydrostaticPlateRun> {
     let start = std::time::Instant::now();
     let (l, _, depth) = PLATE;
-    let plate = ClampedPlate::new(case.n_thick, 0.0)?;
+    let plate = ClampedPlate::new(case, 0.0)?;
     let dx = plate.dx;
     let rho = 1000.0;
     let tank = water_tank(l, depth, depth + 4.0 * dx, dx, false, |_| false)?;

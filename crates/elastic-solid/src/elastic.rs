@@ -38,9 +38,15 @@
 //! - optionally a background (mass-proportional) damping `−γ v`, for dynamic relaxation to a
 //!   static state; off by default.
 //!
+//! The gradient `g_ab` may instead be the linear part of a quadratic moving-least-squares fit
+//! ([`GradientOrder::Quadratic`], module [`gradient`](crate::gradient)): `F` is then exact for
+//! quadratic displacement fields too, and every formula above holds with that `g_ab`.
+//!
 //! Time integration: kick–drift–kick (velocity Verlet, symplectic) sub-steps of at most
-//! `C h / c_s`, `c_s = √((λ + 2μ)/ρ⁰)`.
+//! `C h / c_s`, `c_s = √((λ + 2μ)/ρ⁰)` (for the quadratic gradient times the ratio of the
+//! largest `Σ_b |g_ab|` of the linear gradient to its own).
 
+use crate::gradient::{GradientOrder, QuadraticFit};
 use crate::state::{check_lengths, wrong_kind};
 use crate::{ConstitutiveModel, ElasticState, Error, Motion, Result, Structure, StructureState};
 use floe_kernel::{CellGrid, Kernel, Matrix, NeighbourList, Periodicity, Vector, linalg};
@@ -73,6 +79,8 @@ pub struct ElasticParams<const D: usize> {
     /// define `F` (an isolated particle, a line of particles after removals). It carries no
     /// stress and moves under gravity, external forces and its neighbours' stress only.
     pub min_correction_eigenvalue: f64,
+    /// The reference gradient's consistency ([`GradientOrder`]); linear by default.
+    pub gradient: GradientOrder,
 }
 
 impl<const D: usize> ElasticParams<D> {
@@ -162,6 +170,7 @@ impl<const D: usize> Default for ElasticParams<D> {
             kelvin_voigt: 0.5,
             background_damping: 0.0,
             min_correction_eigenvalue: 0.05,
+            gradient: GradientOrder::Linear,
         }
     }
 }
@@ -223,6 +232,9 @@ pub struct ElasticBody<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> {
     pair_stress: Vec<Matrix<D>>,
     /// Hourglass energy of each particle.
     hourglass_energy: Vec<f64>,
+    /// The sub-step's factor on `C h / c_s`: the largest `Σ_b |g_ab|` of the linear gradient
+    /// over that of the gradient in use (1 for the linear gradient).
+    step_scale: f64,
 
     time: f64,
     substeps: u64,
@@ -329,6 +341,7 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
             stress: vec![Matrix::zeros(); n],
             pair_stress: vec![Matrix::zeros(); n],
             hourglass_energy: vec![0.0; n],
+            step_scale: 1.0,
             reference,
             volume0: volumes,
             mass,
@@ -427,7 +440,11 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
     /// [`Error::InvalidParameter`] as [`ElasticParams::validate`] (nothing is changed).
     pub fn set_params(&mut self, params: ElasticParams<D>) -> Result<()> {
         params.validate()?;
+        let regradient = params.gradient != self.params.gradient;
         self.params = params;
+        if regradient {
+            self.pair_gradients();
+        }
         self.forces_valid = false;
         Ok(())
     }
@@ -588,27 +605,64 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
         }
     }
 
-    /// `g_ab`, `g_ba` and `X_ab` of every pair entry and the hourglass moments `B_a`, from
-    /// the current corrections.
+    /// `g_ab`, `g_ba` and `X_ab` of every pair entry, the hourglass moments `B_a` and the
+    /// sub-step scale, from the current corrections (and, for [`GradientOrder::Quadratic`],
+    /// each particle's quadratic fit).
     fn pair_gradients(&mut self) {
         let n = self.len();
         let np = self.neighbours.len();
         self.g_ab.resize(np, Vector::zeros());
         self.g_ba.resize(np, Vector::zeros());
         self.pair_x.resize(np, Vector::zeros());
+        let fits: Vec<Option<QuadraticFit>> = match self.params.gradient {
+            GradientOrder::Linear => Vec::new(),
+            GradientOrder::Quadratic => (0..n)
+                .map(|a| {
+                    let nbr = &self.neighbours[self.offsets[a]..self.offsets[a + 1]];
+                    let near = nbr.iter().map(|&b| {
+                        let b = b as usize;
+                        (self.reference[b], self.volume0[b])
+                    });
+                    (!self.detached[a])
+                        .then(|| QuadraticFit::new(&self.kernel, &self.reference[a], near))
+                        .flatten()
+                })
+                .collect(),
+        };
+        let (mut largest_linear, mut largest) = (0.0_f64, 0.0_f64);
         for a in 0..n {
             let mut moment = Matrix::<D>::zeros();
+            let (mut sum_linear, mut sum) = (0.0, 0.0);
             for k in self.offsets[a]..self.offsets[a + 1] {
                 let b = self.neighbours[k] as usize;
                 let r_ab = self.reference[a] - self.reference[b];
                 let grad_a = r_ab * self.kernel.grad_factor(r_ab.norm()); // ∇⁰_a W_ab
-                self.g_ab[k] = self.correction[a] * grad_a * self.volume0[b];
+                let linear = self.correction[a] * grad_a * self.volume0[b];
+                self.g_ab[k] = linear;
                 self.g_ba[k] = -(self.correction[b] * grad_a) * self.volume0[a];
+                if !fits.is_empty() {
+                    let w = self.kernel.w(r_ab.norm());
+                    if let Some(fit) = &fits[a] {
+                        self.g_ab[k] = fit.gradient(&-r_ab, self.volume0[b], w);
+                    }
+                    if let Some(fit) = &fits[b] {
+                        self.g_ba[k] = fit.gradient(&r_ab, self.volume0[a], w);
+                    }
+                }
+                sum_linear += linear.norm();
+                sum += self.g_ab[k].norm();
                 self.pair_x[k] = -r_ab;
                 moment += r_ab * r_ab.transpose() * self.hourglass_weight[k];
             }
             self.hourglass_moment[a] = moment;
+            largest_linear = largest_linear.max(sum_linear);
+            largest = largest.max(sum);
         }
+        self.step_scale = if largest > largest_linear {
+            largest_linear / largest
+        } else {
+            1.0
+        };
     }
 
     // --- dynamics -----------------------------------------------------------------------
@@ -891,9 +945,9 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> Structure<D> for Ela
         true
     }
 
-    /// `C h / c_s`.
+    /// `C h / c_s`, times the quadratic gradient's step scale (see [`GradientOrder`]).
     fn stable_dt(&self) -> f64 {
-        self.params.courant * self.kernel.h() / self.sound_speed
+        self.params.courant * self.kernel.h() / self.sound_speed * self.step_scale
     }
 
     fn time(&self) -> f64 {

@@ -37,6 +37,7 @@
 pub mod cases;
 pub mod elastic;
 pub mod error;
+pub mod gradient;
 pub mod material;
 pub mod rigid;
 pub mod state;
@@ -44,6 +45,7 @@ pub mod structure;
 
 pub use elastic::{ElasticBody, ElasticParams, Support};
 pub use error::{Error, Result};
+pub use gradient::GradientOrder;
 pub use material::{ConstitutiveModel, Material, NeoHookean, SaintVenantKirchhoff, green_strain};
 pub use rigid::{Constraint, RigidBody};
 pub use state::{ElasticState, RigidState, StructureState};

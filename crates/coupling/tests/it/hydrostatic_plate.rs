@@ -4,6 +4,7 @@
 //! `−q L⁴/(384 D)` = −7.06·10⁻⁵ m, and with the same plate relaxed dry under the same load.
 
 use floe_coupling::cases::{HydrostaticPlate, dry_plate_deflection, hydrostatic_plate};
+use floe_elastic::ElasticParams;
 
 /// CI resolution: 3 particles through the plate (Δx = 16.7 mm; 7200 fluid particles),
 /// ≈ 8900 solid sub-steps per fluid step. The explicit coupling is **not** stable for this
@@ -32,16 +33,17 @@ use floe_coupling::cases::{HydrostaticPlate, dry_plate_deflection, hydrostatic_p
 ///   the interface); a coupling that gets the load wrong by more fails it.
 #[test]
 fn hydrostatic_plate_mid_span_deflection_matches_plate_theory_and_the_dry_plate() {
-    let run = hydrostatic_plate(&HydrostaticPlate {
+    let case = HydrostaticPlate {
         n_thick: 3,
         t_end: 0.5,
         relaxation: 0.2,
         coupling_iterations: 1,
-    })
-    .unwrap();
+        solid: ElasticParams::default(),
+    };
+    let run = hydrostatic_plate(&case).unwrap();
     let mean = run.mean_deflection(0.25, 0.5);
     let theory = HydrostaticPlate::theory();
-    let dry = dry_plate_deflection(3).unwrap();
+    let dry = dry_plate_deflection(&case).unwrap();
     let (error, coupling) = (mean / theory - 1.0, mean / dry - 1.0);
     println!(
         "{} fluid, {} plate particles, Δx = {:.4} m, {} steps, {:.1} s: mean mid-span \

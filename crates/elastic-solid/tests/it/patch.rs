@@ -1,12 +1,13 @@
 //! Patch tests: affine deformations of the reference lattice give a uniform deformation
 //! gradient and the exact stress in every particle, edges and corners included (the
 //! kernel-gradient correction `L_a` makes `F` exact for linear fields); rigid rotations give
-//! zero stress; internal forces conserve linear and angular momentum.
+//! zero stress; internal forces conserve linear and angular momentum. The quadratic gradient
+//! (`GradientOrder::Quadratic`) makes `F` exact for quadratic fields as well.
 
 use approx::assert_relative_eq;
 use floe_elastic::{
-    ConstitutiveModel, ElasticBody, ElasticParams, Material, NeoHookean, SaintVenantKirchhoff,
-    Structure,
+    ConstitutiveModel, ElasticBody, ElasticParams, GradientOrder, Material, NeoHookean,
+    SaintVenantKirchhoff, Structure,
 };
 use floe_kernel::{CubicSpline, Kernel, Matrix, Vector, lattice};
 use proptest::prelude::*;
@@ -17,6 +18,14 @@ fn material() -> Material {
 
 /// A 12 × 7 block (2-D) or 6 × 5 × 4 block (3-D) on a 1 cm lattice, h = 1.3 Δx.
 fn block<M: ConstitutiveModel<D>, const D: usize>(model: M) -> ElasticBody<CubicSpline<D>, M, D> {
+    block_with(model, ElasticParams::default())
+}
+
+/// [`block`] with the parameters `params`.
+fn block_with<M: ConstitutiveModel<D>, const D: usize>(
+    model: M,
+    params: ElasticParams<D>,
+) -> ElasticBody<CubicSpline<D>, M, D> {
     let dx = 0.01;
     let hi = if D == 2 {
         Vector::<D>::from_fn(|k, _| [0.12, 0.07][k])
@@ -25,7 +34,7 @@ fn block<M: ConstitutiveModel<D>, const D: usize>(model: M) -> ElasticBody<Cubic
     };
     let points = lattice::fill_box(Vector::<D>::zeros(), hi, dx).unwrap();
     let kernel = CubicSpline::<D>::new(1.3 * dx).unwrap();
-    ElasticBody::from_lattice(points, dx, model, kernel, ElasticParams::default()).unwrap()
+    ElasticBody::from_lattice(points, dx, model, kernel, params).unwrap()
 }
 
 /// Deforms `body` by `x = A X + b` and checks `F = A` and `P = P(A)` everywhere.
@@ -130,10 +139,79 @@ fn stress_formulas_match_plane_strain_lame_form() {
     );
 }
 
+/// Deforms a block by the quadratic field `x_i = X_i + Σ_j A_ij X_j + Σ_jk C_ijk X_j X_k`
+/// and returns the largest error of `F` against `∂x/∂X` over all particles and over the
+/// surface-free interior (particles at least two spacings inside).
+fn quadratic_field_error<const D: usize>(gradient: GradientOrder) -> (f64, f64) {
+    let params = ElasticParams {
+        gradient,
+        ..ElasticParams::default()
+    };
+    let mut body = block_with::<_, D>(SaintVenantKirchhoff::new(material()).unwrap(), params);
+    let a = Matrix::<D>::from_fn(|i, j| 0.01 * (1.0 + i as f64 - 0.7 * j as f64));
+    // C_ijk = C_ikj, about 0.3 per metre: a strain change of 1% across the block.
+    let c = |i: usize, j: usize, k: usize| 0.3 * ((i + 2 * (j + k)) as f64 * 0.9).sin();
+    let reference = body.reference_positions().to_vec();
+    for (x, x0) in body.positions_mut().iter_mut().zip(&reference) {
+        *x = x0 + a * x0;
+        for i in 0..D {
+            for j in 0..D {
+                for k in 0..D {
+                    x[i] += c(i, j, k) * x0[j] * x0[k];
+                }
+            }
+        }
+    }
+    body.update_stress().unwrap();
+    let hi = reference.iter().fold(Vector::<D>::zeros(), |m, x| m.sup(x));
+    let (mut all, mut inner) = (0.0_f64, 0.0_f64);
+    for (f, x0) in body.deformation_gradients().iter().zip(&reference) {
+        let exact = Matrix::<D>::from_fn(|i, j| {
+            let grad: f64 = (0..D).map(|k| 2.0 * c(i, j, k) * x0[k]).sum();
+            f64::from(u8::from(i == j)) + a[(i, j)] + grad
+        });
+        let e = (f - exact).amax();
+        all = all.max(e);
+        if (0..D).all(|k| x0[k] > 0.015 && x0[k] < hi[k] - 0.015) {
+            inner = inner.max(e);
+        }
+    }
+    (all, inner)
+}
+
+#[test]
+fn quadratic_gradient_makes_f_exact_for_quadratic_fields_at_surfaces_too() {
+    // The quadratic gradient reproduces ∂x/∂X to round-off at every particle, corners
+    // included; the linear gradient is exact in the interior of a lattice (by symmetry) but
+    // not at the surfaces, where it reads the strain at its support's centroid: an error of
+    // order C Δx, 0.3 · 0.01 = 3e-3 here.
+    let (quad_2d, _) = quadratic_field_error::<2>(GradientOrder::Quadratic);
+    let (quad_3d, _) = quadratic_field_error::<3>(GradientOrder::Quadratic);
+    let (lin_2d, lin_inner_2d) = quadratic_field_error::<2>(GradientOrder::Linear);
+    let (lin_3d, _) = quadratic_field_error::<3>(GradientOrder::Linear);
+    println!(
+        "quadratic field, max |F - grad x|: quadratic {quad_2d:.2e} (2-D), {quad_3d:.2e} (3-D); \
+         linear {lin_2d:.2e} (2-D, interior {lin_inner_2d:.2e}), {lin_3d:.2e} (3-D)"
+    );
+    assert!(quad_2d <= 1e-10 && quad_3d <= 1e-10, "{quad_2d} {quad_3d}");
+    assert!(lin_2d >= 1e-3 && lin_3d >= 1e-3, "{lin_2d} {lin_3d}");
+    assert!(lin_inner_2d <= 1e-10, "{lin_inner_2d}");
+}
+
 #[test]
 fn internal_forces_conserve_linear_and_angular_momentum() {
+    for gradient in [GradientOrder::Linear, GradientOrder::Quadratic] {
+        internal_forces_conserve_momentum(gradient);
+    }
+}
+
+fn internal_forces_conserve_momentum(gradient: GradientOrder) {
     // Any deformation, hourglass control on: Σ f = 0 and Σ x × f = 0 (round-off).
-    let mut body = block::<_, 2>(SaintVenantKirchhoff::new(material()).unwrap());
+    let params = ElasticParams {
+        gradient,
+        ..ElasticParams::default()
+    };
+    let mut body = block_with::<_, 2>(SaintVenantKirchhoff::new(material()).unwrap(), params);
     let reference = body.reference_positions().to_vec();
     for (i, (x, x0)) in body.positions_mut().iter_mut().zip(&reference).enumerate() {
         let s = (i as f64 * 0.7).sin();
@@ -152,10 +230,13 @@ fn internal_forces_conserve_linear_and_angular_momentum() {
         torque += x[0] * fi[1] - x[1] * fi[0];
         scale += fi.norm();
     }
-    assert!(f.norm() <= 1e-12 * scale, "net force {f} vs {scale}");
+    assert!(
+        f.norm() <= 1e-12 * scale,
+        "{gradient:?}: net force {f} vs {scale}"
+    );
     assert!(
         torque.abs() <= 1e-12 * scale,
-        "net torque {torque} vs {scale}"
+        "{gradient:?}: net torque {torque} vs {scale}"
     );
 }
 

@@ -1,10 +1,11 @@
 //! The oscillating cantilever plate of Gray, Monaghan & Swift (2001): period against the
 //! plate formula, energy conservation without damping, no particle disorder with the default
-//! damping, and a large-amplitude Neo-Hookean run. Reference set-up and numbers:
+//! damping, a large-amplitude Neo-Hookean run, and the quadratic gradient's bending without
+//! hourglass control. Reference set-up and numbers:
 //! `tests/reference/oscillating_plate_gray2001_theory.csv`.
 
 use floe_elastic::cases::{PLATE_LENGTH, oscillating_plate, plate_material};
-use floe_elastic::{ElasticParams, NeoHookean, SaintVenantKirchhoff};
+use floe_elastic::{ElasticParams, GradientOrder, NeoHookean, SaintVenantKirchhoff};
 
 /// Plate-formula period of the reference file (L = 0.2 m, H = 0.02 m).
 const THEORY_PERIOD: f64 = 0.25403;
@@ -91,4 +92,52 @@ fn large_deformation_neo_hookean_stays_stable_for_10_periods() {
     );
     assert!(r.min_det_f > 0.0);
     assert!(r.min_distance >= 0.5);
+}
+
+/// Without hourglass control and damping, the quadratic gradient (`GradientOrder::Quadratic`)
+/// against the linear one on the plate at 4 and 6 across, two periods:
+/// - the linear gradient's bending is soft where the support is one-sided, at the plate's
+///   surfaces (measured +34.2% and +15.9% in period); the quadratic gradient removes that
+///   error (+9.4% and +5.5%: what is left falls with Δx, the clamp's first-order part and a
+///   second-order part, `docs/validation/elastic.md`), so it must be below half the linear
+///   one at both resolutions;
+/// - with its scaled sub-step the scheme stays symplectic and stable: the energy drift
+///   (measured 1.8e-6 and 7.6e-7 over these two periods) must stay below 1e-4; an unstable step
+///   grows it without bound.
+#[test]
+fn quadratic_gradient_halves_the_bending_error_and_conserves_energy() {
+    for n in [4, 6] {
+        let run = |gradient| {
+            let params = ElasticParams {
+                kelvin_voigt: 0.0,
+                hourglass: 0.0,
+                gradient,
+                ..ElasticParams::default()
+            };
+            let model = SaintVenantKirchhoff::new(plate_material()).unwrap();
+            oscillating_plate(n, 0.01, model, params, 2.0, 50).unwrap()
+        };
+        let (linear, quadratic) = (run(GradientOrder::Linear), run(GradientOrder::Quadratic));
+        let error = |r: &floe_elastic::cases::PlateRun| r.period / THEORY_PERIOD - 1.0;
+        println!(
+            "{n} across, alpha = 0, no damping: period error linear {:+.2}%, quadratic {:+.2}%; \
+             quadratic energy drift {:.2e}, {} sub-steps against {}",
+            100.0 * error(&linear),
+            100.0 * error(&quadratic),
+            quadratic.energy_drift,
+            quadratic.cost.substeps,
+            linear.cost.substeps
+        );
+        assert!(
+            error(&quadratic).abs() < 0.5 * error(&linear).abs(),
+            "{n} across: quadratic {} vs linear {}",
+            error(&quadratic),
+            error(&linear)
+        );
+        assert!(
+            quadratic.energy_drift < 1e-4,
+            "{n} across: drift {}",
+            quadratic.energy_drift
+        );
+    }
 }
