@@ -15,7 +15,7 @@ use floe::elastic::cases::{
     plate_material,
 };
 use floe::elastic::{
-    ElasticParams, GradientOrder, Material, NeoHookean, SaintVenantKirchhoff, Structure,
+    ClampModel, ElasticParams, GradientOrder, Material, NeoHookean, SaintVenantKirchhoff, Structure,
 };
 use std::fmt::Write;
 
@@ -130,23 +130,35 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!("gradient order ...");
     let mut gradient_runs = Vec::new();
     for n in [4, 6, 8, 10, 12] {
-        for gradient in [GradientOrder::Linear, GradientOrder::Quadratic] {
+        let variants = [
+            ("linear", GradientOrder::Linear, ClampModel::Particles, 0.0),
+            (
+                "quadratic",
+                GradientOrder::Quadratic,
+                ClampModel::Particles,
+                0.0,
+            ),
+            (
+                "quadratic, face clamp",
+                GradientOrder::Quadratic,
+                ClampModel::Face,
+                5.0,
+            ),
+        ];
+        for (name, gradient, clamp, hourglass) in variants {
             let params = ElasticParams {
-                hourglass: 0.0,
+                hourglass,
                 gradient,
+                clamp,
                 ..undamped()
             };
             let r = oscillating_plate(n, 0.01, svk(), params, 3.0, 100)?;
-            let name = match gradient {
-                GradientOrder::Linear => "linear",
-                GradientOrder::Quadratic => "quadratic",
-            };
             rows.push(period_row(
                 "plate V_f=0.01",
-                format!("{name} gradient alpha=0 beta=0"),
+                format!("{name} gradient alpha={hourglass} beta=0"),
                 &r,
             ));
-            gradient_runs.push((name, r));
+            gradient_runs.push((name, hourglass, r));
         }
     }
     // 3. Kelvin–Voigt coefficient: energy left after 5 periods, and the period.
@@ -420,22 +432,26 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     writeln!(
         md,
-        "\n## Gradient order without hourglass control (V_f = 0.01, α = 0, no damping, 3 periods)\n\n\
+        "\n## Gradient order and clamp (V_f = 0.01, no damping, 3 periods)\n\n\
          The linear gradient `g_ab = V⁰_b L_a ∇⁰_a W_ab` is exact for linear fields only; at the \
          plate's surfaces, where the support is one-sided, it misreads the strain of bending. \
          `GradientOrder::Quadratic` (the linear part of a quadratic MLS fit) is exact for \
          quadratic fields, surfaces included; its sub-step is shorter by the ratio of the \
-         largest `Σ_b |g_ab|` (the sub-step column).\n"
+         largest `Σ_b |g_ab|` (the sub-step column). Without hourglass control (α = 0) the \
+         two gradients compare as they are; the clamp face (`ClampModel::Face`: the particles \
+         in front of the clamp fit over fixed samples on its face instead of the clamped \
+         particles) needs the quadratic gradient's hourglass control, which penalises the \
+         residual of the quadratic prediction and so costs no bending energy.\n"
     )?;
     writeln!(
         md,
-        "| across | gradient | period error | energy drift | min distance / Δx | sub-steps | wall (s) |"
+        "| across | gradient | α | period error | energy drift | min distance / Δx | sub-steps | wall (s) |"
     )?;
-    writeln!(md, "|---|---|---|---|---|---|---|")?;
-    for (name, r) in &gradient_runs {
+    writeln!(md, "|---|---|---|---|---|---|---|---|")?;
+    for (name, alpha, r) in &gradient_runs {
         writeln!(
             md,
-            "| {} | {name} | {:+.2}% | {:.1e} | {:.3} | {} | {:.2} |",
+            "| {} | {name} | {alpha} | {:+.2}% | {:.1e} | {:.3} | {} | {:.2} |",
             r.n_across,
             100.0 * (r.period / r.theory_period - 1.0),
             r.energy_drift,

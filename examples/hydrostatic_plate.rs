@@ -5,11 +5,12 @@
 //! dry under the same load.
 //!
 //! ```text
-//! cargo run --release --example hydrostatic_plate -- [N_THICK=3,4,6] [RELAXATION=0.2] [T_END=0.5] [OUT_DIR] [ITERATIONS=1] [GRADIENT=linear] [ALPHA=5]
+//! cargo run --release --example hydrostatic_plate -- [N_THICK=3,4,6] [RELAXATION=0.2] [T_END=0.5] [OUT_DIR] [ITERATIONS=1] [GRADIENT=linear] [ALPHA=5] [CLAMP=particles]
 //! ```
 //! `N_THICK` is a comma-separated list of particles through the plate; `GRADIENT` the
 //! plate's reference gradient, `linear` or `quadratic` (`floe_elastic::GradientOrder`),
-//! `ALPHA` its hourglass coefficient. `T_END = 0` relaxes only the dry plate (the solid's
+//! `ALPHA` its hourglass coefficient, `CLAMP` its clamp, `particles` or `face` (the latter
+//! with the quadratic gradient; `floe_elastic::ClampModel`). `T_END = 0` relaxes only the dry plate (the solid's
 //! own error, in seconds instead of minutes) and writes `dry.csv`. Otherwise it writes
 //! `deflection_<n>.csv` (t, mid-span deflection at the step's end and its mean over the
 //! step's solid sub-steps, interface force over the column's weight, solid sub-steps) per
@@ -21,7 +22,7 @@
 mod common;
 
 use floe::coupling::cases::{HydrostaticPlate, dry_plate_deflection, hydrostatic_plate};
-use floe::elastic::{ElasticParams, GradientOrder};
+use floe::elastic::{ClampModel, ElasticParams, GradientOrder};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let list: String = common::arg(0, "N_THICK", "3,4,6".to_string())?;
@@ -35,6 +36,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         other => return Err(format!("GRADIENT = '{other}': use linear or quadratic").into()),
     };
     let hourglass: f64 = common::arg(6, "ALPHA", 5.0)?;
+    let clamp = match common::arg(7, "CLAMP", "particles".to_string())?.as_str() {
+        "particles" => ClampModel::Particles,
+        "face" => ClampModel::Face,
+        other => return Err(format!("CLAMP = '{other}': use particles or face").into()),
+    };
     let theory = HydrostaticPlate::theory();
     let mut summary = Vec::new();
     let mut dry_rows = Vec::new();
@@ -48,6 +54,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             solid: ElasticParams {
                 gradient,
                 hourglass,
+                clamp,
                 ..ElasticParams::default()
             },
         };
@@ -56,12 +63,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         if t_end == 0.0 {
             let wall = start.elapsed().as_secs_f64();
             println!(
-                "{n_thick} across, {gradient:?} gradient, α = {hourglass}: dry plate {dry:.4e} m \
+                "{n_thick} across, {gradient:?} gradient, α = {hourglass}, {clamp:?} clamp: dry \
+                 plate {dry:.4e} m \
                  ({:+.2}% from theory), {wall:.1} s",
                 100.0 * (dry / theory - 1.0)
             );
             dry_rows.push(format!(
-                "{n_thick},{gradient:?},{hourglass},{dry:.6e},{theory:.6e},{:.5},{wall:.2}",
+                "{n_thick},{gradient:?},{hourglass},{clamp:?},{dry:.6e},{theory:.6e},{:.5},{wall:.2}",
                 dry / theory - 1.0
             ));
             continue;
@@ -105,7 +113,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     if t_end == 0.0 {
         return Ok(common::write_csv(
             &out.join("dry.csv"),
-            "n_thick,gradient,alpha,dry_deflection,theory,relative_error,wall_s",
+            "n_thick,gradient,alpha,clamp,dry_deflection,theory,relative_error,wall_s",
             dry_rows,
         )?);
     }

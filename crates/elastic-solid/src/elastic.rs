@@ -40,13 +40,18 @@
 //!
 //! The gradient `g_ab` may instead be the linear part of a quadratic moving-least-squares fit
 //! ([`GradientOrder::Quadratic`], module [`gradient`](crate::gradient)): `F` is then exact for
-//! quadratic displacement fields too, and every formula above holds with that `g_ab`.
+//! quadratic displacement fields too, and every formula above holds with that `g_ab`, except
+//! that the hourglass control penalises the residual of the quadratic prediction instead
+//! (zero in bending; still the exact gradient of its energy). With it a clamp can be its face
+//! ([`ClampModel::Face`]) instead of its particles.
 //!
 //! Time integration: kick–drift–kick (velocity Verlet, symplectic) sub-steps of at most
 //! `C h / c_s`, `c_s = √((λ + 2μ)/ρ⁰)` (for the quadratic gradient times the ratio of the
 //! largest `Σ_b |g_ab|` of the linear gradient to its own).
 
-use crate::gradient::{GradientOrder, QuadraticFit};
+use crate::gradient::{
+    Basis, GradientOrder, HourglassInput, MAX_BASIS, QuadraticFit, QuadraticHourglass,
+};
 use crate::state::{check_lengths, wrong_kind};
 use crate::{ConstitutiveModel, ElasticState, Error, Motion, Result, Structure, StructureState};
 use floe_kernel::{CellGrid, Kernel, Matrix, NeighbourList, Periodicity, Vector, linalg};
@@ -66,7 +71,8 @@ pub struct ElasticParams<const D: usize> {
     pub gravity: Vector<D>,
     /// Courant number `C` of the sub-step `C h / c_s`.
     pub courant: f64,
-    /// Hourglass-control coefficient `α` (Ganzenmüller 2015); 0 turns it off.
+    /// Hourglass-control coefficient `α` (Ganzenmüller 2015); 0 turns it off. With the
+    /// quadratic gradient it weighs the residual of the quadratic prediction.
     pub hourglass: f64,
     /// Kelvin–Voigt damping coefficient `β`: viscous time `τ = β h / c_s`; 0 turns it off.
     pub kelvin_voigt: f64,
@@ -81,6 +87,8 @@ pub struct ElasticParams<const D: usize> {
     pub min_correction_eigenvalue: f64,
     /// The reference gradient's consistency ([`GradientOrder`]); linear by default.
     pub gradient: GradientOrder,
+    /// How clamped particles hold the body ([`ClampModel`]); as particles by default.
+    pub clamp: ClampModel,
 }
 
 impl<const D: usize> ElasticParams<D> {
@@ -146,6 +154,13 @@ impl<const D: usize> ElasticParams<D> {
             (0.0..1.0).contains(&self.min_correction_eigenvalue),
             "the detachment threshold must lie in [0, 1)",
         )?;
+        if self.clamp == ClampModel::Face && self.gradient != GradientOrder::Quadratic {
+            return Err(Error::InvalidParameter {
+                name: "clamp",
+                value: 1.0,
+                rule: "the clamp face needs the quadratic gradient (GradientOrder::Quadratic)",
+            });
+        }
         for (k, g) in self.gravity.iter().enumerate() {
             check("gravity", *g, true, "gravity must be finite").map_err(|e| match e {
                 Error::InvalidParameter { rule, .. } => Error::InvalidParameter {
@@ -171,6 +186,7 @@ impl<const D: usize> Default for ElasticParams<D> {
             background_damping: 0.0,
             min_correction_eigenvalue: 0.05,
             gradient: GradientOrder::Linear,
+            clamp: ClampModel::Particles,
         }
     }
 }
@@ -184,6 +200,25 @@ pub enum Support {
     Clamped,
     /// Follows the body's prescribed motion number `k` (see [`ElasticBody::drive`]).
     Driven(usize),
+}
+
+/// How the clamped particles of an [`ElasticBody`] ([`Support::Clamped`]) hold it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ClampModel {
+    /// The clamped particles are ordinary members of their neighbours' gradients, held at
+    /// their reference positions. The displacement field their fits see has a kink at the
+    /// clamp (zero behind it, bending in front) that no polynomial fit reproduces: the
+    /// particles next to the clamp under-read the bending strain, and the clamp acts as if
+    /// it sat about 0.9 Δx behind its face (`docs/validation/README.md`, coupling).
+    #[default]
+    Particles,
+    /// The clamp is its face: every particle that reaches the clamped ones fits over its
+    /// unclamped neighbours and fixed samples on the face (midway between each clamped
+    /// particle of the first layer and its nearest unclamped neighbour, with the clamped
+    /// particle's volume), so the one-sided field in front of the clamp is fitted without
+    /// the kink; the clamped particles are rigid and carry no stress. Needs
+    /// [`GradientOrder::Quadratic`].
+    Face,
 }
 
 /// An elastic body by total-Lagrangian SPH; see the [module documentation](self) for the
@@ -232,6 +267,14 @@ pub struct ElasticBody<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> {
     pair_stress: Vec<Matrix<D>>,
     /// Hourglass energy of each particle.
     hourglass_energy: Vec<f64>,
+    /// Per particle: carries no stress (detached, or clamped behind a clamp face).
+    passive: Vec<bool>,
+    /// Per particle: `Σ_f c_af` over the clamp-face samples `f` it sees (zero without).
+    face_c: Vec<Basis>,
+    /// Per particle: `Σ_f X_f c_af` by basis column.
+    face_xc: Vec<[Vector<D>; MAX_BASIS]>,
+    /// The quadratic gradient's hourglass control (empty for the linear gradient).
+    quad_hourglass: QuadraticHourglass<D>,
     /// The sub-step's factor on `C h / c_s`: the largest `Σ_b |g_ab|` of the linear gradient
     /// over that of the gradient in use (1 for the linear gradient).
     step_scale: f64,
@@ -342,6 +385,10 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
             pair_stress: vec![Matrix::zeros(); n],
             hourglass_energy: vec![0.0; n],
             step_scale: 1.0,
+            quad_hourglass: QuadraticHourglass::default(),
+            passive: vec![false; n],
+            face_c: vec![[0.0; MAX_BASIS]; n],
+            face_xc: vec![[Vector::zeros(); MAX_BASIS]; n],
             reference,
             volume0: volumes,
             mass,
@@ -390,7 +437,7 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
                 n += 1;
             }
         }
-        self.forces_valid = false;
+        self.supports_changed();
         n
     }
 
@@ -412,8 +459,16 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
             }
         }
         self.motions.push(motion);
-        self.forces_valid = false;
+        self.supports_changed();
         n
+    }
+
+    /// After a change of supports: the clamp face moves with them.
+    fn supports_changed(&mut self) {
+        if self.params.clamp == ClampModel::Face {
+            self.pair_gradients();
+        }
+        self.forces_valid = false;
     }
 
     /// Velocities, for setting an initial condition (only free particles should be changed).
@@ -440,7 +495,8 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
     /// [`Error::InvalidParameter`] as [`ElasticParams::validate`] (nothing is changed).
     pub fn set_params(&mut self, params: ElasticParams<D>) -> Result<()> {
         params.validate()?;
-        let regradient = params.gradient != self.params.gradient;
+        let regradient =
+            params.gradient != self.params.gradient || params.clamp != self.params.clamp;
         self.params = params;
         if regradient {
             self.pair_gradients();
@@ -527,10 +583,10 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
     }
 
     /// Elastic strain energy `Σ_a V⁰_a Ψ(F_a)` at the last force evaluation (J; per unit
-    /// depth in 2-D); detached particles carry none.
+    /// depth in 2-D); detached particles, and clamped ones behind a clamp face, carry none.
     pub fn strain_energy(&self) -> f64 {
         (0..self.len())
-            .filter(|&a| !self.detached[a])
+            .filter(|&a| !self.passive[a])
             .map(|a| self.volume0[a] * self.model.energy_density(&self.defgrad[a]))
             .sum()
     }
@@ -614,21 +670,45 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
         self.g_ab.resize(np, Vector::zeros());
         self.g_ba.resize(np, Vector::zeros());
         self.pair_x.resize(np, Vector::zeros());
+        let faces = self.clamp_face_samples();
+        let clamped = |b: usize| self.support[b] == Support::Clamped;
+        // With a clamp face, the particles that see it fit over their unclamped neighbours
+        // and the face; the clamped particles are rigid and carry no stress.
+        let on_face = |a: usize| !faces.is_empty() && !faces[a].is_empty();
+        let skip = |a: usize, b: usize| on_face(a) && clamped(b);
+        self.passive = (0..n)
+            .map(|a| self.detached[a] || (!faces.is_empty() && clamped(a)))
+            .collect();
         let fits: Vec<Option<QuadraticFit>> = match self.params.gradient {
             GradientOrder::Linear => Vec::new(),
             GradientOrder::Quadratic => (0..n)
                 .map(|a| {
                     let nbr = &self.neighbours[self.offsets[a]..self.offsets[a + 1]];
-                    let near = nbr.iter().map(|&b| {
-                        let b = b as usize;
-                        (self.reference[b], self.volume0[b])
-                    });
-                    (!self.detached[a])
+                    let near = nbr
+                        .iter()
+                        .map(|&b| b as usize)
+                        .filter(|&b| !skip(a, b))
+                        .map(|b| (self.reference[b], self.volume0[b]))
+                        .chain(faces.get(a).into_iter().flatten().copied());
+                    (!self.passive[a])
                         .then(|| QuadraticFit::new(&self.kernel, &self.reference[a], near))
                         .flatten()
                 })
                 .collect(),
         };
+        self.face_c = vec![[0.0; MAX_BASIS]; n];
+        self.face_xc = vec![[Vector::zeros(); MAX_BASIS]; n];
+        let quadratic = !fits.is_empty();
+        let h = self.kernel.h();
+        let linear_part = |g: Vector<D>| {
+            let mut c = [0.0; MAX_BASIS];
+            for i in 0..D {
+                c[i] = g[i] * h;
+            }
+            c
+        };
+        self.quad_hourglass.c_ab.clear();
+        self.quad_hourglass.c_ba.clear();
         let (mut largest_linear, mut largest) = (0.0_f64, 0.0_f64);
         for a in 0..n {
             let mut moment = Matrix::<D>::zeros();
@@ -640,19 +720,39 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
                 let linear = self.correction[a] * grad_a * self.volume0[b];
                 self.g_ab[k] = linear;
                 self.g_ba[k] = -(self.correction[b] * grad_a) * self.volume0[a];
-                if !fits.is_empty() {
+                if quadratic {
                     let w = self.kernel.w(r_ab.norm());
-                    if let Some(fit) = &fits[a] {
-                        self.g_ab[k] = fit.gradient(&-r_ab, self.volume0[b], w);
-                    }
-                    if let Some(fit) = &fits[b] {
-                        self.g_ba[k] = fit.gradient(&r_ab, self.volume0[a], w);
-                    }
+                    let c_ab = match &fits[a] {
+                        Some(_) if skip(a, b) => [0.0; MAX_BASIS],
+                        Some(fit) => fit.coefficients(&-r_ab, self.volume0[b], w),
+                        None => linear_part(linear),
+                    };
+                    let c_ba = match &fits[b] {
+                        Some(_) if skip(b, a) => [0.0; MAX_BASIS],
+                        Some(fit) => fit.coefficients(&r_ab, self.volume0[a], w),
+                        None => linear_part(self.g_ba[k]),
+                    };
+                    self.g_ab[k] = Vector::<D>::from_fn(|i, _| c_ab[i] / h);
+                    self.g_ba[k] = Vector::<D>::from_fn(|i, _| c_ba[i] / h);
+                    self.quad_hourglass.c_ab.push(c_ab);
+                    self.quad_hourglass.c_ba.push(c_ba);
                 }
                 sum_linear += linear.norm();
                 sum += self.g_ab[k].norm();
                 self.pair_x[k] = -r_ab;
                 moment += r_ab * r_ab.transpose() * self.hourglass_weight[k];
+            }
+            if let (Some(Some(fit)), Some(samples)) = (fits.get(a), faces.get(a)) {
+                for (x_f, v_f) in samples {
+                    let r = x_f - self.reference[a];
+                    let c = fit.coefficients(&r, *v_f, self.kernel.w(r.norm()));
+                    for ((fc, fxc), c) in self.face_c[a].iter_mut().zip(&mut self.face_xc[a]).zip(c)
+                    {
+                        *fc += c;
+                        *fxc += x_f * c;
+                    }
+                    sum += (0..D).map(|i| c[i] * c[i]).sum::<f64>().sqrt() / h;
+                }
             }
             self.hourglass_moment[a] = moment;
             largest_linear = largest_linear.max(sum_linear);
@@ -663,6 +763,45 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
         } else {
             1.0
         };
+    }
+
+    /// The clamp's face as fit samples `(X_f, V⁰_f)` of each particle within the kernel's
+    /// support of it, for [`ClampModel::Face`] (empty otherwise): a face point midway
+    /// between each clamped particle and its nearest unclamped neighbour where that one is
+    /// also its nearest neighbour of all (the first layer of the clamp), with the clamped
+    /// particle's volume.
+    fn clamp_face_samples(&self) -> Vec<Vec<(Vector<D>, f64)>> {
+        let n = self.len();
+        if self.params.clamp != ClampModel::Face || !self.support.contains(&Support::Clamped) {
+            return Vec::new();
+        }
+        let radius = self.kernel.support_radius();
+        let list = |a: usize| &self.neighbours[self.offsets[a]..self.offsets[a + 1]];
+        let mut samples = vec![Vec::new(); n];
+        for b in (0..n).filter(|&b| self.support[b] == Support::Clamped) {
+            let dist = |c: &u32| (self.reference[*c as usize] - self.reference[b]).norm();
+            let nearest = list(b).iter().map(dist).fold(f64::INFINITY, f64::min);
+            let free = list(b)
+                .iter()
+                .filter(|&&c| self.support[c as usize] != Support::Clamped)
+                .min_by(|c, d| dist(c).total_cmp(&dist(d)));
+            let Some(&c) = free.filter(|c| dist(c) <= nearest * (1.0 + 1e-9)) else {
+                continue;
+            };
+            let c = c as usize;
+            let face = (self.reference[b] + self.reference[c]) * 0.5;
+            let mut near: Vec<usize> = list(b).iter().chain(list(c)).map(|&a| a as usize).collect();
+            near.push(c);
+            near.sort_unstable();
+            near.dedup();
+            for a in near {
+                if self.support[a] != Support::Clamped && (self.reference[a] - face).norm() < radius
+                {
+                    samples[a].push((face, self.volume0[b]));
+                }
+            }
+        }
+        samples
     }
 
     // --- dynamics -----------------------------------------------------------------------
@@ -676,9 +815,12 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
         let (offsets, nbr, g_ab) = (&self.offsets, &self.neighbours, &self.g_ab);
         let (hw, pair_x, moment) = (&self.hourglass_weight, &self.pair_x, &self.hourglass_moment);
         let (x, v) = (&self.position, &self.velocity);
-        let detached = &self.detached;
+        let detached = &self.passive;
+        let (face_c, face_xc) = (&self.face_c, &self.face_xc);
+        let h = self.kernel.h();
         let model = &self.model;
         let volume0 = &self.volume0;
+        let quadratic = self.params.gradient == GradientOrder::Quadratic;
 
         // Deformation gradient, stress, current volume, the stress-like `T_a = V⁰_a P_a + Q_a`
         // and the hourglass energy; the first bad particle is reported.
@@ -699,8 +841,16 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
                     vols[l] = volume0[a];
                     continue;
                 }
+                // The clamp face's fixed samples: Σ_f (X_f − x_a) ⊗ g_af (zero without).
                 let mut f = Matrix::<D>::zeros();
                 let mut fdot = Matrix::<D>::zeros();
+                if quadratic {
+                    for j in 0..D {
+                        let col = (face_xc[a][j] - x[a] * face_c[a][j]) / h;
+                        f.set_column(j, &col);
+                        fdot.set_column(j, &(-v[a] * (face_c[a][j] / h)));
+                    }
+                }
                 // Hourglass sums C_a = Σ_b w_ab x_ab ⊗ X_ab and s_a = Σ_b w_ab |x_ab|².
                 let mut c_hg = Matrix::<D>::zeros();
                 let mut s_hg = 0.0;
@@ -711,7 +861,7 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
                     if tau > 0.0 {
                         fdot += (v[b] - v[a]) * g_ab[k].transpose();
                     }
-                    if kappa > 0.0 {
+                    if kappa > 0.0 && !quadratic {
                         c_hg += dx * (pair_x[k] * hw[k]).transpose();
                         s_hg += hw[k] * dx.norm_squared();
                     }
@@ -745,7 +895,7 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
                 // Hourglass: Q_a = κ Σ_b w_ab ε_ab ⊗ X_ab = κ (F_a B_a − C_a) and the
                 // energy ½ κ Σ_b w_ab |ε_ab|² = ½ κ (F:(F B) − 2 F:C + s).
                 let (mut q, mut e) = (Matrix::<D>::zeros(), 0.0);
-                if kappa > 0.0 {
+                if kappa > 0.0 && !quadratic {
                     let fb = f * moment[a];
                     q = fb - c_hg;
                     e = (f.dot(&fb) - 2.0 * f.dot(&c_hg) + s_hg).max(0.0);
@@ -785,6 +935,24 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
             self.forces_valid = false;
             return Err(e);
         }
+        let input = HourglassInput {
+            offsets: &self.offsets,
+            neighbours: &self.neighbours,
+            pair_x: &self.pair_x,
+            weight: &self.hourglass_weight,
+            x: &self.position,
+            detached: &self.passive,
+            face_c: &self.face_c,
+            face_xc: &self.face_xc,
+            kappa,
+            h: self.kernel.h(),
+        };
+        if quadratic && kappa > 0.0 {
+            let parallel = self.position.len() >= PARALLEL_MIN;
+            self.quad_hourglass
+                .evaluate(&input, &mut self.hourglass_energy, parallel);
+        }
+        let quad_hourglass = &self.quad_hourglass;
 
         // Accelerations: m_a a_a = Σ_b (T_a g_ab − T_b g_ba) + hourglass pair terms
         // − κ Σ_b w_ab ([a] ε^a_ab + [b] ε^b_ab) + m_a g + f_a^ext, with
@@ -798,10 +966,19 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
                 let a = c * CHUNK + l;
                 let ta = pair_stress[a];
                 let mut f = Vector::<D>::zeros();
+                if quadratic {
+                    let s_a = Vector::<D>::from_fn(|i, _| face_c[a][i] / h);
+                    f += ta * s_a;
+                    if kappa > 0.0 {
+                        f += quad_hourglass.face_force(&input, a);
+                    }
+                }
                 for k in offsets[a]..offsets[a + 1] {
                     let b = nbr[k] as usize;
                     f += ta * g_ab[k] - pair_stress[b] * g_ba[k];
-                    if kappa > 0.0 {
+                    if kappa > 0.0 && quadratic {
+                        f += quad_hourglass.pair_force(&input, a, k);
+                    } else if kappa > 0.0 {
                         let big_x = pair_x[k];
                         let xab = x[b] - x[a];
                         let mut eps = Vector::<D>::zeros();

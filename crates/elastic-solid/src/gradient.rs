@@ -15,10 +15,27 @@
 //!   `g_ab = (M_a⁻¹ m(X_ab))_{1..D} V⁰_b W_ab / h`, `M_a = Σ_b V⁰_b W_ab m(X_ab) m(X_ab)ᵀ`.
 //!   `F` is then exact for any quadratic displacement field, surfaces and corners included.
 //!   Its weights are larger at surfaces, so the body scales its sub-step by the ratio of the
-//!   largest `Σ_b |g_ab|` of the linear scheme to that of this one.
+//!   largest `Σ_b |g_ab|` of the linear scheme to that of this one. Its hourglass control
+//!   (`QuadraticHourglass`) penalises the residual of the quadratic prediction, which
+//!   bending does not make (the linear control penalises bending: with it this gradient
+//!   came out stiff).
+//!
+//! With the quadratic gradient a clamp may also be its face
+//! ([`ClampModel::Face`](crate::ClampModel::Face)): the particles in front of it fit over
+//! fixed samples on the face, `F_a = Σ_b x_ab ⊗ g_ab + Σ_f (X_f − x_a) ⊗ g_af`.
 
 use floe_kernel::{Kernel, Vector};
 use nalgebra::{DMatrix, DVector};
+use rayon::prelude::*;
+
+/// The longest quadratic basis (3-D: 3 linear and 6 quadratic monomials).
+pub(crate) const MAX_BASIS: usize = 9;
+
+/// Coefficients or basis values, the first `D + D(D+1)/2` entries used.
+pub(crate) type Basis = [f64; MAX_BASIS];
+
+/// Per particle: a `D × (D + D(D+1)/2)` matrix by basis column.
+type Columns<const D: usize> = [Vector<D>; MAX_BASIS];
 
 /// The consistency of an [`ElasticBody`](crate::ElasticBody)'s reference gradient; see the
 /// [module documentation](self).
@@ -66,10 +83,15 @@ pub enum GradientOrder {
 /// block 0.017 (the unit test's block, measured).
 pub const QUADRATIC_MIN_RCOND: f64 = 1e-6;
 
+/// The number of entries of the quadratic basis in `D` dimensions.
+const fn basis_len(d: usize) -> usize {
+    d + d * (d + 1) / 2
+}
+
 /// The quadratic basis `m(X) = [X_i / h, X_i X_j / h² (i ≤ j)]`.
-fn basis<const D: usize>(x: &Vector<D>, h: f64) -> DVector<f64> {
+fn basis<const D: usize>(x: &Vector<D>, h: f64) -> Basis {
     let s = x / h;
-    let mut m = DVector::zeros(D + D * (D + 1) / 2);
+    let mut m = [0.0; MAX_BASIS];
     let mut k = D;
     for i in 0..D {
         m[i] = s[i];
@@ -96,11 +118,11 @@ impl QuadraticFit {
         neighbours: impl Iterator<Item = (Vector<D>, f64)>,
     ) -> Option<Self> {
         let h = kernel.h();
-        let nb = D + D * (D + 1) / 2;
+        let nb = basis_len(D);
         let mut moment = DMatrix::<f64>::zeros(nb, nb);
         for (x_b, v_b) in neighbours {
             let r = x_b - x_a;
-            let m = basis(&r, h);
+            let m = DVector::from_column_slice(&basis(&r, h)[..nb]);
             moment += &m * m.transpose() * (v_b * kernel.w(r.norm()));
         }
         let eig = moment.clone().symmetric_eigen().eigenvalues;
@@ -111,16 +133,163 @@ impl QuadraticFit {
         moment.try_inverse().map(|inverse| Self { inverse, h })
     }
 
-    /// `g_ab = (M_a⁻¹ m(X_ab))_{1..D} V⁰_b W_ab / h` for the neighbour at `x_ab = X_b − X_a`
-    /// with volume `v_b` and kernel value `w_ab`.
-    pub(crate) fn gradient<const D: usize>(
+    /// The fit's coefficients of the neighbour at `x_ab = X_b − X_a` with volume `v_b` and
+    /// kernel value `w_ab`: `c_ab = M_a⁻¹ m(X_ab) V⁰_b W_ab`.
+    pub(crate) fn coefficients<const D: usize>(
         &self,
         x_ab: &Vector<D>,
         v_b: f64,
         w_ab: f64,
+    ) -> Basis {
+        let nb = basis_len(D);
+        let c = &self.inverse * DVector::from_column_slice(&basis(x_ab, self.h)[..nb]);
+        let mut out = [0.0; MAX_BASIS];
+        for (o, c) in out.iter_mut().zip(c.iter()) {
+            *o = c * v_b * w_ab;
+        }
+        out
+    }
+}
+
+/// The hourglass control of the quadratic gradient: the residual of the quadratic
+/// prediction of each neighbour, `ε_ab = G_a m(X_ab) − x_ab` with the fitted coefficients
+/// `G_a = Σ_b x_ab ⊗ c_ab` (`D × (D + D(D+1)/2)`; its linear part is `h F_a`), is penalised
+/// by the energy `Ψ_HG = ½ κ Σ_a Σ_b w_ab |ε_ab|²`. `ε` vanishes for every quadratic motion,
+/// bending included, where the linear control's `F_a X_ab − x_ab` does not. The force is
+/// its exact gradient, per pair `R_a c_ab − R_b c_ba − κ w_ab (ε_ab − ε_ba)` with
+/// `R_a = κ Σ_b w_ab ε_ab ⊗ m(X_ab)`, so the system stays Hamiltonian.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct QuadraticHourglass<const D: usize> {
+    /// `c_ab` per pair entry `a → b` (for a particle without a quadratic fit:
+    /// `(h g_ab, 0)`, which makes its residual the linear one).
+    pub(crate) c_ab: Vec<Basis>,
+    /// `c_ba` per pair entry `a → b`: `b`'s coefficient of `a`.
+    pub(crate) c_ba: Vec<Basis>,
+    /// `G_a` per particle.
+    g: Vec<Columns<D>>,
+    /// `R_a` per particle.
+    r: Vec<Columns<D>>,
+}
+
+/// What [`QuadraticHourglass`] reads of the body.
+pub(crate) struct HourglassInput<'a, const D: usize> {
+    pub(crate) offsets: &'a [usize],
+    pub(crate) neighbours: &'a [u32],
+    /// `X_ab` per pair entry.
+    pub(crate) pair_x: &'a [Vector<D>],
+    /// `w_ab` per pair entry.
+    pub(crate) weight: &'a [f64],
+    pub(crate) x: &'a [Vector<D>],
+    pub(crate) detached: &'a [bool],
+    /// Per particle: `Σ_f c_af` over its fixed (clamp-face) samples.
+    pub(crate) face_c: &'a [Basis],
+    /// Per particle: `Σ_f X_f c_af` by basis column.
+    pub(crate) face_xc: &'a [Columns<D>],
+    pub(crate) kappa: f64,
+    pub(crate) h: f64,
+}
+
+impl<const D: usize> QuadraticHourglass<D> {
+    /// `G_a`, `R_a` and the energy `½ κ Σ_b w_ab |ε_ab|²` of particle `a` (zero if detached).
+    fn particle(&self, input: &HourglassInput<'_, D>, a: usize) -> (Columns<D>, Columns<D>, f64) {
+        let (mut g, mut r, mut e) = (
+            [Vector::zeros(); MAX_BASIS],
+            [Vector::zeros(); MAX_BASIS],
+            0.0,
+        );
+        if input.detached[a] {
+            return (g, r, e);
+        }
+        let nb = basis_len(D);
+        let range = input.offsets[a]..input.offsets[a + 1];
+        for ((g, xc), c) in g
+            .iter_mut()
+            .zip(&input.face_xc[a])
+            .zip(&input.face_c[a])
+            .take(nb)
+        {
+            *g = xc - input.x[a] * *c;
+        }
+        for k in range.clone() {
+            let dx = input.x[input.neighbours[k] as usize] - input.x[a];
+            for (g, c) in g.iter_mut().zip(&self.c_ab[k]).take(nb) {
+                *g += dx * *c;
+            }
+        }
+        for k in range {
+            let dx = input.x[input.neighbours[k] as usize] - input.x[a];
+            let m = basis(&input.pair_x[k], input.h);
+            let eps = (0..nb).fold(-dx, |p, j| p + g[j] * m[j]);
+            let w = input.weight[k];
+            e += w * eps.norm_squared();
+            for (r, m) in r.iter_mut().zip(&m).take(nb) {
+                *r += eps * (input.kappa * w * m);
+            }
+        }
+        (g, r, 0.5 * input.kappa * e)
+    }
+
+    /// `G_a`, `R_a` of every particle and its hourglass energy into `energy`; in parallel
+    /// when `parallel`.
+    pub(crate) fn evaluate(
+        &mut self,
+        input: &HourglassInput<'_, D>,
+        energy: &mut [f64],
+        parallel: bool,
+    ) {
+        let n = input.x.len();
+        let this = &*self;
+        let all: Vec<_> = if parallel {
+            (0..n)
+                .into_par_iter()
+                .map(|a| this.particle(input, a))
+                .collect()
+        } else {
+            (0..n).map(|a| this.particle(input, a)).collect()
+        };
+        self.g.clear();
+        self.r.clear();
+        for ((g, r, e), out) in all.into_iter().zip(energy.iter_mut()) {
+            self.g.push(g);
+            self.r.push(r);
+            *out = e;
+        }
+    }
+
+    /// The hourglass force on `a` through its fixed samples, `R_a Σ_f c_af`, after
+    /// [`evaluate`](Self::evaluate).
+    pub(crate) fn face_force(&self, input: &HourglassInput<'_, D>, a: usize) -> Vector<D> {
+        (0..basis_len(D)).fold(Vector::zeros(), |p, j| {
+            p + self.r[a][j] * input.face_c[a][j]
+        })
+    }
+
+    /// The hourglass force on `a` from its pair entry `k` (to `b`), after
+    /// [`evaluate`](Self::evaluate).
+    pub(crate) fn pair_force(
+        &self,
+        input: &HourglassInput<'_, D>,
+        a: usize,
+        k: usize,
     ) -> Vector<D> {
-        let c = &self.inverse * basis(x_ab, self.h);
-        Vector::<D>::from_fn(|i, _| c[i]) * (v_b * w_ab / self.h)
+        let b = input.neighbours[k] as usize;
+        let nb = basis_len(D);
+        let xab = input.x[b] - input.x[a];
+        let w = input.weight[k];
+        let mut f = Vector::<D>::zeros();
+        if !input.detached[a] {
+            let m = basis(&input.pair_x[k], input.h);
+            let eps = (0..nb).fold(-xab, |p, j| p + self.g[a][j] * m[j]);
+            f += (0..nb).fold(Vector::zeros(), |p, j| p + self.r[a][j] * self.c_ab[k][j]);
+            f -= eps * (input.kappa * w);
+        }
+        if !input.detached[b] {
+            let m = basis(&-input.pair_x[k], input.h);
+            let eps = (0..nb).fold(xab, |p, j| p + self.g[b][j] * m[j]);
+            f -= (0..nb).fold(Vector::zeros(), |p, j| p + self.r[b][j] * self.c_ba[k][j]);
+            f += eps * (input.kappa * w);
+        }
+        f
     }
 }
 
@@ -150,7 +319,8 @@ mod tests {
             let mut quadratic = [nalgebra::Vector2::<f64>::zeros(); 3];
             for (x_b, v_b) in &near {
                 let r = x_b - x_a;
-                let g = fit.gradient(&r, *v_b, kernel.w(r.norm()));
+                let c = fit.coefficients(&r, *v_b, kernel.w(r.norm()));
+                let g = nalgebra::Vector2::new(c[0], c[1]) / kernel.h();
                 linear += r * g.transpose();
                 for (q, m) in quadratic
                     .iter_mut()

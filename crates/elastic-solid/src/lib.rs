@@ -43,7 +43,7 @@ pub mod rigid;
 pub mod state;
 pub mod structure;
 
-pub use elastic::{ElasticBody, ElasticParams, Support};
+pub use elastic::{ClampModel, ElasticBody, ElasticParams, Support};
 pub use error::{Error, Result};
 pub use gradient::GradientOrder;
 pub use material::{ConstitutiveModel, Material, NeoHookean, SaintVenantKirchhoff, green_strain};

@@ -6,7 +6,7 @@
 
 use approx::assert_relative_eq;
 use floe_elastic::{
-    ConstitutiveModel, ElasticBody, ElasticParams, GradientOrder, Material, NeoHookean,
+    ClampModel, ConstitutiveModel, ElasticBody, ElasticParams, GradientOrder, Material, NeoHookean,
     SaintVenantKirchhoff, Structure,
 };
 use floe_kernel::{CubicSpline, Kernel, Matrix, Vector, lattice};
@@ -196,6 +196,95 @@ fn quadratic_gradient_makes_f_exact_for_quadratic_fields_at_surfaces_too() {
     assert!(quad_2d <= 1e-10 && quad_3d <= 1e-10, "{quad_2d} {quad_3d}");
     assert!(lin_2d >= 1e-3 && lin_3d >= 1e-3, "{lin_2d} {lin_3d}");
     assert!(lin_inner_2d <= 1e-10, "{lin_inner_2d}");
+}
+
+/// The quadratic field of [`quadratic_field_error`] on the 2-D block with the hourglass
+/// control on (α = 5): its energy over the strain energy.
+fn hourglass_share_of_quadratic_motion(gradient: GradientOrder) -> f64 {
+    let params = ElasticParams {
+        gradient,
+        ..ElasticParams::default()
+    };
+    let mut body = block_with::<_, 2>(SaintVenantKirchhoff::new(material()).unwrap(), params);
+    let reference = body.reference_positions().to_vec();
+    for (x, x0) in body.positions_mut().iter_mut().zip(&reference) {
+        // Bending and stretching: u = (0.01 X + 0.3 X Y, 0.005 Y + 0.2 X²).
+        *x = x0
+            + Vector::<2>::new(
+                0.01 * x0[0] + 0.3 * x0[0] * x0[1],
+                0.005 * x0[1] + 0.2 * x0[0] * x0[0],
+            );
+    }
+    body.update_stress().unwrap();
+    body.hourglass_energy() / body.strain_energy()
+}
+
+#[test]
+fn quadratic_hourglass_control_costs_no_energy_in_bending() {
+    // The quadratic gradient's control penalises the residual of the quadratic prediction,
+    // zero for any quadratic motion; the linear gradient's control penalises F X_ab − x_ab,
+    // which a bending field does not make zero (an earlier prototype that paired the
+    // quadratic gradient with that control came out 1.9% stiff on the dry plate at 8
+    // across).
+    let quadratic = hourglass_share_of_quadratic_motion(GradientOrder::Quadratic);
+    let linear = hourglass_share_of_quadratic_motion(GradientOrder::Linear);
+    println!(
+        "hourglass energy / strain energy in bending: quadratic {quadratic:.2e}, linear {linear:.2e}"
+    );
+    assert!(quadratic <= 1e-20, "{quadratic}");
+    assert!(linear >= 1e-4, "{linear}");
+}
+
+/// The 2-D block clamped at `X < 0.03 m` and deformed by a quadratic field that vanishes
+/// on the clamp's face `X = 0.03`: the largest error of `F` over the free particles.
+fn clamped_field_error(clamp: ClampModel) -> f64 {
+    let params = ElasticParams {
+        gradient: GradientOrder::Quadratic,
+        clamp,
+        ..ElasticParams::default()
+    };
+    let mut body = block_with::<_, 2>(SaintVenantKirchhoff::new(material()).unwrap(), params);
+    body.clamp(|x| x[0] < 0.03);
+    let reference = body.reference_positions().to_vec();
+    // u = s (a + b s + c Y), s = X − 0.03 ≥ 0.
+    let (a, b, c) = ([0.01, 0.02], [0.3, -0.1], [0.2, 0.4]);
+    for (x, x0) in body.positions_mut().iter_mut().zip(&reference) {
+        let s = x0[0] - 0.03;
+        if s > 0.0 {
+            *x += Vector::<2>::from_fn(|i, _| s * (a[i] + b[i] * s + c[i] * x0[1]));
+        }
+    }
+    body.update_stress().unwrap();
+    let mut worst = 0.0_f64;
+    for (f, x0) in body.deformation_gradients().iter().zip(&reference) {
+        let s = x0[0] - 0.03;
+        if s > 0.0 {
+            let exact = Matrix::<2>::from_fn(|i, j| {
+                let grad = if j == 0 {
+                    a[i] + 2.0 * b[i] * s + c[i] * x0[1]
+                } else {
+                    c[i] * s
+                };
+                f64::from(u8::from(i == j)) + grad
+            });
+            worst = worst.max((f - exact).amax());
+        }
+    }
+    worst
+}
+
+#[test]
+fn clamp_face_makes_f_exact_in_front_of_the_clamp() {
+    // The field is zero behind the clamp and quadratic in front of it, with a kink at the
+    // face: the clamped particles as samples misread the strain of the particles next to
+    // them (by about the strain jump, 1e-2 here); the face's samples do not.
+    let face = clamped_field_error(ClampModel::Face);
+    let particles = clamped_field_error(ClampModel::Particles);
+    println!(
+        "clamped quadratic field, max |F - grad x|: face {face:.2e}, particles {particles:.2e}"
+    );
+    assert!(face <= 1e-10, "{face}");
+    assert!(particles >= 1e-3, "{particles}");
 }
 
 #[test]

@@ -5,7 +5,7 @@
 //! `tests/reference/oscillating_plate_gray2001_theory.csv`.
 
 use floe_elastic::cases::{PLATE_LENGTH, oscillating_plate, plate_material};
-use floe_elastic::{ElasticParams, GradientOrder, NeoHookean, SaintVenantKirchhoff};
+use floe_elastic::{ClampModel, ElasticParams, GradientOrder, NeoHookean, SaintVenantKirchhoff};
 
 /// Plate-formula period of the reference file (L = 0.2 m, H = 0.02 m).
 const THEORY_PERIOD: f64 = 0.25403;
@@ -140,4 +140,34 @@ fn quadratic_gradient_halves_the_bending_error_and_conserves_energy() {
             quadratic.energy_drift
         );
     }
+}
+
+/// The clamp face (`ClampModel::Face`) with the quadratic gradient and its hourglass control
+/// (α = 5), 6 across, two periods without damping: the period within the 5% of the default
+/// scheme's test (measured +2.84% over three periods, against +4.74% with the clamped
+/// particles as samples), the energy conserved (drift below 1e-4; measured 8e-7), and no
+/// particle collapse at the face (closest pair at least 0.9 Δx; without hourglass control
+/// the particles in front of the face fell to 0.58 Δx).
+#[test]
+fn clamp_face_with_quadratic_hourglass_control_is_accurate_and_stable() {
+    let params = ElasticParams {
+        kelvin_voigt: 0.0,
+        gradient: GradientOrder::Quadratic,
+        clamp: ClampModel::Face,
+        ..ElasticParams::default()
+    };
+    let model = SaintVenantKirchhoff::new(plate_material()).unwrap();
+    let r = oscillating_plate(6, 0.01, model, params, 2.0, 50).unwrap();
+    let error = r.period / THEORY_PERIOD - 1.0;
+    println!(
+        "6 across, quadratic gradient, clamp face, alpha = 5, no damping: period error \
+         {:+.2}%, energy drift {:.2e}, min distance {:.3} dx, {:?}",
+        100.0 * error,
+        r.energy_drift,
+        r.min_distance,
+        r.cost
+    );
+    assert!(error.abs() <= 0.05, "period error {error}");
+    assert!(r.energy_drift < 1e-4, "drift {}", r.energy_drift);
+    assert!(r.min_distance >= 0.9, "min distance {} dx", r.min_distance);
 }
