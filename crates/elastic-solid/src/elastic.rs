@@ -707,8 +707,7 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
             }
             c
         };
-        self.quad_hourglass.c_ab.clear();
-        self.quad_hourglass.c_ba.clear();
+        self.quad_hourglass.clear_pairs();
         let (mut largest_linear, mut largest) = (0.0_f64, 0.0_f64);
         for a in 0..n {
             let mut moment = Matrix::<D>::zeros();
@@ -734,8 +733,7 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
                     };
                     self.g_ab[k] = Vector::<D>::from_fn(|i, _| c_ab[i] / h);
                     self.g_ba[k] = Vector::<D>::from_fn(|i, _| c_ba[i] / h);
-                    self.quad_hourglass.c_ab.push(c_ab);
-                    self.quad_hourglass.c_ba.push(c_ba);
+                    self.quad_hourglass.push_pair(&-r_ab, h, c_ab, c_ba);
                 }
                 sum_linear += linear.norm();
                 sum += self.g_ab[k].norm();
@@ -757,6 +755,10 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
             self.hourglass_moment[a] = moment;
             largest_linear = largest_linear.max(sum_linear);
             largest = largest.max(sum);
+        }
+        if quadratic {
+            self.quad_hourglass
+                .index_reverse(&self.offsets, &self.neighbours);
         }
         self.step_scale = if largest > largest_linear {
             largest_linear / largest
@@ -938,19 +940,17 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
         let input = HourglassInput {
             offsets: &self.offsets,
             neighbours: &self.neighbours,
-            pair_x: &self.pair_x,
             weight: &self.hourglass_weight,
             x: &self.position,
             detached: &self.passive,
             face_c: &self.face_c,
             face_xc: &self.face_xc,
             kappa,
-            h: self.kernel.h(),
         };
         if quadratic && kappa > 0.0 {
             let parallel = self.position.len() >= PARALLEL_MIN;
             self.quad_hourglass
-                .evaluate(&input, &mut self.hourglass_energy, parallel);
+                .evaluate(&input, &mut self.hourglass_energy, CHUNK, parallel);
         }
         let quad_hourglass = &self.quad_hourglass;
 

@@ -158,6 +158,10 @@ impl QuadraticFit {
 /// bending included, where the linear control's `F_a X_ab − x_ab` does not. The force is
 /// its exact gradient, per pair `R_a c_ab − R_b c_ba − κ w_ab (ε_ab − ε_ba)` with
 /// `R_a = κ Σ_b w_ab ε_ab ⊗ m(X_ab)`, so the system stays Hamiltonian.
+///
+/// The basis values `m(X_ab)` are kept per pair entry (the reference does not move) and the
+/// residuals `ε_ab` of [`evaluate`](Self::evaluate) are kept for the force, which reads
+/// `ε_ba` at the reverse entry `b → a`.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct QuadraticHourglass<const D: usize> {
     /// `c_ab` per pair entry `a → b` (for a particle without a quadratic fit:
@@ -165,6 +169,12 @@ pub(crate) struct QuadraticHourglass<const D: usize> {
     pub(crate) c_ab: Vec<Basis>,
     /// `c_ba` per pair entry `a → b`: `b`'s coefficient of `a`.
     pub(crate) c_ba: Vec<Basis>,
+    /// `m(X_ab)` per pair entry.
+    m_ab: Vec<Basis>,
+    /// Per pair entry `a → b`: the index of the entry `b → a`.
+    reverse: Vec<usize>,
+    /// `ε_ab` per pair entry (zero where `a` is detached), from the last evaluation.
+    eps: Vec<Vector<D>>,
     /// `G_a` per particle.
     g: Vec<Columns<D>>,
     /// `R_a` per particle.
@@ -175,8 +185,6 @@ pub(crate) struct QuadraticHourglass<const D: usize> {
 pub(crate) struct HourglassInput<'a, const D: usize> {
     pub(crate) offsets: &'a [usize],
     pub(crate) neighbours: &'a [u32],
-    /// `X_ab` per pair entry.
-    pub(crate) pair_x: &'a [Vector<D>],
     /// `w_ab` per pair entry.
     pub(crate) weight: &'a [f64],
     pub(crate) x: &'a [Vector<D>],
@@ -186,18 +194,59 @@ pub(crate) struct HourglassInput<'a, const D: usize> {
     /// Per particle: `Σ_f X_f c_af` by basis column.
     pub(crate) face_xc: &'a [Columns<D>],
     pub(crate) kappa: f64,
-    pub(crate) h: f64,
 }
 
 impl<const D: usize> QuadraticHourglass<D> {
-    /// `G_a`, `R_a` and the energy `½ κ Σ_b w_ab |ε_ab|²` of particle `a` (zero if detached).
-    fn particle(&self, input: &HourglassInput<'_, D>, a: usize) -> (Columns<D>, Columns<D>, f64) {
+    /// Clears the per-pair coefficients before the body refills them with
+    /// [`push_pair`](Self::push_pair).
+    pub(crate) fn clear_pairs(&mut self) {
+        self.c_ab.clear();
+        self.c_ba.clear();
+        self.m_ab.clear();
+    }
+
+    /// Appends the pair entry `a → b` with reference separation `X_ab` and coefficients
+    /// `c_ab`, `c_ba`; `h` is the kernel's.
+    pub(crate) fn push_pair(&mut self, x_ab: &Vector<D>, h: f64, c_ab: Basis, c_ba: Basis) {
+        self.m_ab.push(basis(x_ab, h));
+        self.c_ab.push(c_ab);
+        self.c_ba.push(c_ba);
+    }
+
+    /// Indexes the reverse of every pair entry of the (symmetric) CSR neighbour list.
+    ///
+    /// # Panics
+    /// If the list is not symmetric; the body's reference lists always are.
+    pub(crate) fn index_reverse(&mut self, offsets: &[usize], neighbours: &[u32]) {
+        self.reverse.clear();
+        for a in 0..offsets.len() - 1 {
+            for &b in &neighbours[offsets[a]..offsets[a + 1]] {
+                let b = b as usize;
+                let back = neighbours[offsets[b]..offsets[b + 1]]
+                    .iter()
+                    .position(|&c| c as usize == a)
+                    .expect("reference neighbour lists are symmetric");
+                self.reverse.push(offsets[b] + back);
+            }
+        }
+    }
+
+    /// `G_a`, `R_a` and the energy `½ κ Σ_b w_ab |ε_ab|²` of particle `a` (all zero if
+    /// detached), its residuals `ε_ab` into `eps` (its pair entries).
+    fn particle(
+        c_ab: &[Basis],
+        m_ab: &[Basis],
+        input: &HourglassInput<'_, D>,
+        a: usize,
+        eps: &mut [Vector<D>],
+    ) -> (Columns<D>, Columns<D>, f64) {
         let (mut g, mut r, mut e) = (
             [Vector::zeros(); MAX_BASIS],
             [Vector::zeros(); MAX_BASIS],
             0.0,
         );
         if input.detached[a] {
+            eps.fill(Vector::zeros());
             return (g, r, e);
         }
         let nb = basis_len(D);
@@ -212,47 +261,76 @@ impl<const D: usize> QuadraticHourglass<D> {
         }
         for k in range.clone() {
             let dx = input.x[input.neighbours[k] as usize] - input.x[a];
-            for (g, c) in g.iter_mut().zip(&self.c_ab[k]).take(nb) {
+            for (g, c) in g.iter_mut().zip(&c_ab[k]).take(nb) {
                 *g += dx * *c;
             }
         }
-        for k in range {
+        for (k, out) in range.zip(eps) {
             let dx = input.x[input.neighbours[k] as usize] - input.x[a];
-            let m = basis(&input.pair_x[k], input.h);
+            let m = &m_ab[k];
             let eps = (0..nb).fold(-dx, |p, j| p + g[j] * m[j]);
             let w = input.weight[k];
             e += w * eps.norm_squared();
-            for (r, m) in r.iter_mut().zip(&m).take(nb) {
+            for (r, m) in r.iter_mut().zip(m).take(nb) {
                 *r += eps * (input.kappa * w * m);
             }
+            *out = eps;
         }
         (g, r, 0.5 * input.kappa * e)
     }
 
-    /// `G_a`, `R_a` of every particle and its hourglass energy into `energy`; in parallel
-    /// when `parallel`.
+    /// `G_a`, `R_a`, `ε_ab` of every particle and its hourglass energy into `energy`; in
+    /// parallel (by chunks of `chunk` particles) when `parallel`.
     pub(crate) fn evaluate(
         &mut self,
         input: &HourglassInput<'_, D>,
         energy: &mut [f64],
+        chunk: usize,
         parallel: bool,
     ) {
         let n = input.x.len();
-        let this = &*self;
-        let all: Vec<_> = if parallel {
-            (0..n)
-                .into_par_iter()
-                .map(|a| this.particle(input, a))
-                .collect()
-        } else {
-            (0..n).map(|a| this.particle(input, a)).collect()
+        let zero = [Vector::zeros(); MAX_BASIS];
+        self.g.resize(n, zero);
+        self.r.resize(n, zero);
+        self.eps.resize(input.neighbours.len(), Vector::zeros());
+        // Each chunk of particles owns the contiguous run of its pair entries.
+        let mut eps_chunks = Vec::with_capacity(n.div_ceil(chunk));
+        let mut rest = self.eps.as_mut_slice();
+        for start in (0..n).step_by(chunk) {
+            let end = (start + chunk).min(n);
+            let (head, tail) = rest.split_at_mut(input.offsets[end] - input.offsets[start]);
+            eps_chunks.push(head);
+            rest = tail;
+        }
+        let (c_ab, m_ab) = (&self.c_ab, &self.m_ab);
+        let work = |c: usize,
+                    g: &mut [Columns<D>],
+                    r: &mut [Columns<D>],
+                    e: &mut [f64],
+                    eps: &mut [Vector<D>]| {
+            let first = input.offsets[c * chunk];
+            for (l, ((g, r), e)) in g.iter_mut().zip(r).zip(e).enumerate() {
+                let a = c * chunk + l;
+                let pairs = input.offsets[a] - first..input.offsets[a + 1] - first;
+                (*g, *r, *e) = Self::particle(c_ab, m_ab, input, a, &mut eps[pairs]);
+            }
         };
-        self.g.clear();
-        self.r.clear();
-        for ((g, r, e), out) in all.into_iter().zip(energy.iter_mut()) {
-            self.g.push(g);
-            self.r.push(r);
-            *out = e;
+        if parallel {
+            self.g
+                .par_chunks_mut(chunk)
+                .zip(self.r.par_chunks_mut(chunk))
+                .zip(energy.par_chunks_mut(chunk))
+                .zip(eps_chunks)
+                .enumerate()
+                .for_each(|(c, (((g, r), e), eps))| work(c, g, r, e, eps));
+        } else {
+            self.g
+                .chunks_mut(chunk)
+                .zip(self.r.chunks_mut(chunk))
+                .zip(energy.chunks_mut(chunk))
+                .zip(eps_chunks)
+                .enumerate()
+                .for_each(|(c, (((g, r), e), eps))| work(c, g, r, e, eps));
         }
     }
 
@@ -264,8 +342,9 @@ impl<const D: usize> QuadraticHourglass<D> {
         })
     }
 
-    /// The hourglass force on `a` from its pair entry `k` (to `b`), after
-    /// [`evaluate`](Self::evaluate).
+    /// The hourglass force on `a` from its pair entry `k` (to `b`),
+    /// `R_a c_ab − κ w_ab ε_ab − R_b c_ba + κ w_ab ε_ba` (a detached particle's terms are
+    /// zero), after [`evaluate`](Self::evaluate).
     pub(crate) fn pair_force(
         &self,
         input: &HourglassInput<'_, D>,
@@ -274,20 +353,15 @@ impl<const D: usize> QuadraticHourglass<D> {
     ) -> Vector<D> {
         let b = input.neighbours[k] as usize;
         let nb = basis_len(D);
-        let xab = input.x[b] - input.x[a];
         let w = input.weight[k];
         let mut f = Vector::<D>::zeros();
         if !input.detached[a] {
-            let m = basis(&input.pair_x[k], input.h);
-            let eps = (0..nb).fold(-xab, |p, j| p + self.g[a][j] * m[j]);
             f += (0..nb).fold(Vector::zeros(), |p, j| p + self.r[a][j] * self.c_ab[k][j]);
-            f -= eps * (input.kappa * w);
+            f -= self.eps[k] * (input.kappa * w);
         }
         if !input.detached[b] {
-            let m = basis(&-input.pair_x[k], input.h);
-            let eps = (0..nb).fold(xab, |p, j| p + self.g[b][j] * m[j]);
             f -= (0..nb).fold(Vector::zeros(), |p, j| p + self.r[b][j] * self.c_ba[k][j]);
-            f += eps * (input.kappa * w);
+            f += self.eps[self.reverse[k]] * (input.kappa * w);
         }
         f
     }
