@@ -1,15 +1,16 @@
 //! One elastic sub-step (kick–drift–kick with one force evaluation: deformation gradient,
 //! stress, hourglass and damping terms, forces) of a free square sea-ice floe (E = 1e8 Pa, ν = 0.3,
 //! Δx = 1 cm, h = 1.3 Δx, default hourglass and Kelvin–Voigt damping) at 625 particles
-//! (the size of the seed scene's plate at Δx = 4 cm, run on the calling thread), 10⁴ and
-//! ~10⁵ particles, on 1 and 2 rayon threads. Criterion reports time per sub-step; elements =
-//! particles, so the throughput is particle-sub-steps per second.
+//! (the size of the seed scene's plate at Δx = 4 cm), 10⁴ and ~10⁵ particles, on 1 and 2
+//! rayon threads, with the linear (default) and the quadratic reference gradient
+//! (`GradientOrder`, which brings its own hourglass control). Criterion reports time per
+//! sub-step; elements = particles, so the throughput is particle-sub-steps per second.
 //!
 //! Run with `cargo bench --bench elastic_substep`; filter with e.g. `-- N=1e4`.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use floe::elastic::Structure;
 use floe::elastic::cases::ice_floe;
+use floe::elastic::{ElasticParams, GradientOrder, Structure};
 use std::time::Duration;
 
 /// Floe sizes: particles per side (625, 10⁴, 99 856 particles).
@@ -24,17 +25,26 @@ fn elastic_substep(c: &mut Criterion) {
         group.sample_size(10);
         group.warm_up_time(Duration::from_secs(1));
         group.measurement_time(Duration::from_secs(if n_side > 200 { 10 } else { 4 }));
-        let mut body = ice_floe(n_side, 0.01).expect("valid floe");
-        group.throughput(Throughput::Elements(body.len() as u64));
-        let dt = body.stable_dt();
-        for threads in THREADS {
-            let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()
-                .expect("thread pool");
-            group.bench_function(format!("threads={threads}"), |b| {
-                b.iter(|| pool.install(|| body.advance(dt).expect("stable sub-step")));
-            });
+        group.throughput(Throughput::Elements((n_side * n_side) as u64));
+        for (gradient, name) in [
+            (GradientOrder::Linear, "linear"),
+            (GradientOrder::Quadratic, "quadratic"),
+        ] {
+            let params = ElasticParams {
+                gradient,
+                ..ElasticParams::default()
+            };
+            let mut body = ice_floe(n_side, 0.01, params).expect("valid floe");
+            let dt = body.stable_dt();
+            for threads in THREADS {
+                let pool = rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .build()
+                    .expect("thread pool");
+                group.bench_function(format!("{name}/threads={threads}"), |b| {
+                    b.iter(|| pool.install(|| body.advance(dt).expect("stable sub-step")));
+                });
+            }
         }
         group.finish();
     }

@@ -5,12 +5,16 @@
 //! another SPH code gives 45.8 mm / 19.6 mm at E = 7.8 MPa.
 //!
 //! ```text
-//! cargo run --release --example elastic_gate -- [N_THICK=3] [E=12e6] [NU=0.4] [T_END=0.4] [RELAXATION=0.3] [OUT_DIR] [ITERATIONS=1]
+//! cargo run --release --example elastic_gate -- [N_THICK=3] [E=12e6] [NU=0.4] [T_END=0.4] [RELAXATION=0.3] [OUT_DIR] [ITERATIONS=1] [GRADIENT=linear] [ALPHA=5] [CLAMP=particles]
 //! ```
+//! `GRADIENT`, `ALPHA` and `CLAMP` are the gate's reference gradient, hourglass coefficient
+//! and clamp model as in the `hydrostatic_plate` example.
 //! Writes `tip.csv` (t, horizontal and vertical tip displacement) and `summary.csv` (peaks,
 //! how far the run got, the error that stopped it if any, cost).
 
 mod common;
+#[path = "common/solid.rs"]
+mod solid;
 
 use floe::coupling::cases::{ElasticGate, elastic_gate};
 
@@ -22,6 +26,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let relaxation: f64 = common::arg(4, "RELAXATION", 0.3)?;
     let out = common::out_dir(5, "out/elastic_gate")?;
     let coupling_iterations: usize = common::arg(6, "ITERATIONS", 1)?;
+    let solid = solid::params(7)?;
     let run = elastic_gate(&ElasticGate {
         n_thick,
         youngs_modulus,
@@ -29,6 +34,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         t_end,
         relaxation,
         coupling_iterations,
+        solid,
     })?;
     let peak = |f: fn(&floe::coupling::cases::GateSample) -> f64| {
         run.samples.iter().map(f).fold(0.0, f64::max)

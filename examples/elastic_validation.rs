@@ -310,7 +310,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // 7. Sub-steps per fluid step for the paper's ice.
     let mut substep_table = String::new();
     for dx in [0.01, 0.02, 0.04] {
-        let body = ice_floe(10, dx)?;
+        let body = ice_floe(10, dx, ElasticParams::default())?;
         let h = 1.3 * dx;
         let dt_solid = body.stable_dt();
         // floe-isph's limits with its defaults: CFL 0.2 h / U (U = 1 m/s), force 0.25 √(h/g).

@@ -20,9 +20,10 @@
 //! (t ≈ 0.4 s).
 
 mod common;
+#[path = "common/solid.rs"]
+mod solid;
 
 use floe::coupling::cases::{HydrostaticPlate, dry_plate_deflection, hydrostatic_plate};
-use floe::elastic::{ClampModel, ElasticParams, GradientOrder};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let list: String = common::arg(0, "N_THICK", "3,4,6".to_string())?;
@@ -30,17 +31,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let t_end: f64 = common::arg(2, "T_END", 0.5)?;
     let out = common::out_dir(3, "out/hydrostatic_plate")?;
     let coupling_iterations: usize = common::arg(4, "ITERATIONS", 1)?;
-    let gradient = match common::arg(5, "GRADIENT", "linear".to_string())?.as_str() {
-        "linear" => GradientOrder::Linear,
-        "quadratic" => GradientOrder::Quadratic,
-        other => return Err(format!("GRADIENT = '{other}': use linear or quadratic").into()),
-    };
-    let hourglass: f64 = common::arg(6, "ALPHA", 5.0)?;
-    let clamp = match common::arg(7, "CLAMP", "particles".to_string())?.as_str() {
-        "particles" => ClampModel::Particles,
-        "face" => ClampModel::Face,
-        other => return Err(format!("CLAMP = '{other}': use particles or face").into()),
-    };
+    let solid = solid::params(5)?;
+    let (gradient, hourglass, clamp) = (solid.gradient, solid.hourglass, solid.clamp);
     let theory = HydrostaticPlate::theory();
     let mut summary = Vec::new();
     let mut dry_rows = Vec::new();
@@ -51,12 +43,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             t_end,
             relaxation,
             coupling_iterations,
-            solid: ElasticParams {
-                gradient,
-                hourglass,
-                clamp,
-                ..ElasticParams::default()
-            },
+            solid,
         };
         let start = std::time::Instant::now();
         let dry = dry_plate_deflection(&case)?;

@@ -958,6 +958,9 @@ pub struct ElasticGate {
     pub relaxation: f64,
     /// Most coupling iterations per step ([`CouplingIterations`]; 1: explicit coupling).
     pub coupling_iterations: usize,
+    /// The gate's numerical parameters (reference gradient, hourglass control, clamp
+    /// model, damping); the case sets their gravity (`−9.81` m/s² vertically).
+    pub solid: ElasticParams<2>,
 }
 
 /// One sample of an [`ElasticGate`] run: the displacement of the gate's free end (mean of
@@ -1016,7 +1019,7 @@ impl<K: Kernel<2>> Observer<K, 2> for GateRecorder {
 /// Runs the elastic gate: the water on `[0, 0.1] × [0, 0.14]`, a wall at its left and a floor
 /// from `x = −3Δx` to `0.5 m` (three layers), the gate at `x ∈ [0.1, 0.105]` from the floor up
 /// to `0.079 m` and clamped above that over three spacings, a wall above the clamp; the gate
-/// Saint-Venant–Kirchhoff with the default [`ElasticParams`]
+/// Saint-Venant–Kirchhoff with the case's [`ElasticParams`]
 /// and gravity; the water of [`water_tank`]. A step error ends the run early: the samples so
 /// far and the error are returned.
 ///
@@ -1065,9 +1068,12 @@ pub fn elastic_gate(case: &ElasticGate) -> Result<ElasticGateRun> {
         density: 1100.0,
     })
     .map_err(structure_error(0))?;
-    let mut body =
-        ElasticBody::from_lattice(gate, dx, model, tank.kernel, ElasticParams::with_gravity())
-            .map_err(structure_error(0))?;
+    let params = ElasticParams {
+        gravity: ElasticParams::<2>::with_gravity().gravity,
+        ..case.solid
+    };
+    let mut body = ElasticBody::from_lattice(gate, dx, model, tank.kernel, params)
+        .map_err(structure_error(0))?;
     body.clamp(|x| x[1] > gate_l);
     let reference = body.reference_positions().to_vec();
     let lowest = reference.iter().map(|x| x[1]).fold(f64::INFINITY, f64::min);

@@ -362,21 +362,22 @@ pub fn cantilever_sag<M: ConstitutiveModel<2>>(
 }
 
 /// A free square floe of the paper's sea ice ([`Material::sea_ice`], Saint-Venant–Kirchhoff)
-/// of `n_side × n_side` particles at spacing `dx`, default parameters, no gravity, with a
-/// small smooth velocity field (so that the damping terms do work): the scene of the
-/// sub-step benchmark.
+/// of `n_side × n_side` particles at spacing `dx` with the solid's parameters `params`
+/// (the default's: no gravity), with a small smooth velocity field (so that the damping
+/// terms do work): the scene of the sub-step benchmark.
 ///
 /// # Errors
 /// Invalid sizes.
 pub fn ice_floe(
     n_side: usize,
     dx: f64,
+    params: ElasticParams<2>,
 ) -> Result<ElasticBody<CubicSpline<2>, crate::SaintVenantKirchhoff, 2>> {
     let side = n_side as f64 * dx;
     let points = lattice::fill_box(Vector::<2>::zeros(), Vector::<2>::repeat(side), dx)?;
     let kernel = CubicSpline::<2>::new(H_OVER_DX * dx)?;
     let model = crate::SaintVenantKirchhoff::new(Material::sea_ice())?;
-    let mut body = ElasticBody::from_lattice(points, dx, model, kernel, ElasticParams::default())?;
+    let mut body = ElasticBody::from_lattice(points, dx, model, kernel, params)?;
     let reference = body.reference_positions().to_vec();
     for (v, x) in body.velocities_mut().iter_mut().zip(&reference) {
         let k = std::f64::consts::TAU / side;

@@ -58,11 +58,12 @@ use floe_kernel::{CellGrid, Kernel, Matrix, NeighbourList, Periodicity, Vector, 
 use rayon::prelude::*;
 
 /// Particles per rayon task in the pair loops (each particle sums over ~20–30 neighbours).
-const CHUNK: usize = 256;
+const CHUNK: usize = 64;
 /// Bodies smaller than this run their loops on the calling thread: below it rayon's hand-off
 /// costs more than it saves (measured: no gain on 2 threads for 468 particles, and 17% of the
-/// time in thread switches).
-const PARALLEL_MIN: usize = 4096;
+/// time in thread switches; 1.8 times faster on 2 threads for the 1280-particle quadratic
+/// plate of issue 6 in tasks of 64 particles).
+const PARALLEL_MIN: usize = 512;
 
 /// Numerical parameters of an [`ElasticBody`].
 #[derive(Debug, Clone, Copy, PartialEq)]
