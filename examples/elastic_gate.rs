@@ -11,14 +11,89 @@
 //! and clamp model as in the `hydrostatic_plate` example.
 //! Writes `tip.csv` (t, horizontal and vertical tip displacement) and `summary.csv` (peaks,
 //! how far the run got, the error that stopped it if any, cost).
+//!
+//! ```text
+//! cargo run --release --example elastic_gate -- --plot PNG LABEL=RUN_DIR [LABEL=RUN_DIR ...]
+//! ```
+//! draws the tip displacements of earlier runs (their `tip.csv`) over time, with the
+//! experiment's and the other SPH code's peaks as levels.
 
 mod common;
+#[path = "common/plot.rs"]
+mod plot;
 #[path = "common/solid.rs"]
 mod solid;
 
 use floe::coupling::cases::{ElasticGate, elastic_gate};
+use std::path::Path;
+
+/// The experiment's peak tip displacements read from Antoci et al.'s plots (mm; the vertical
+/// one the middle of its 12–15 mm) and another SPH code's at `E = 7.8 MPa`.
+const PEAKS: [(&str, f64, f64); 2] = [
+    ("experiment", 40.0, 13.5),
+    ("other SPH, 7.8 MPa", 45.8, 19.6),
+];
+
+/// `--plot PNG LABEL=DIR …`: the runs' `tip.csv` as two panels (horizontal, vertical).
+fn plot_runs(png: &str, runs: &[String]) -> Result<(), Box<dyn std::error::Error>> {
+    let mut panels = ["horizontal", "vertical"].map(|what| plot::Panel {
+        title: format!("Elastic gate: {what} tip displacement"),
+        x_label: "t (s)".into(),
+        y_label: format!("{what} displacement (mm)"),
+        log_x: false,
+        log_y: false,
+        series: Vec::new(),
+    });
+    let mut t_end = 0.0_f64;
+    for (style, run) in runs.iter().enumerate() {
+        let (label, dir) = run
+            .split_once('=')
+            .ok_or_else(|| format!("'{run}': give LABEL=RUN_DIR"))?;
+        let path = Path::new(dir).join("tip.csv");
+        let text = std::fs::read_to_string(&path)
+            .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+        let mut columns = [Vec::new(), Vec::new()];
+        for line in text.lines().skip(1) {
+            let v: Vec<f64> = line
+                .split(',')
+                .take(3)
+                .map(str::parse)
+                .collect::<Result<_, _>>()
+                .map_err(|e| format!("{}: '{line}': {e}", path.display()))?;
+            let [t, dx, dy] = v[..] else {
+                return Err(format!("{}: '{line}': three numbers expected", path.display()).into());
+            };
+            t_end = t_end.max(t);
+            columns[0].push((t, 1e3 * dx));
+            columns[1].push((t, 1e3 * dy));
+        }
+        for (panel, points) in panels.iter_mut().zip(columns) {
+            panel.series.push(plot::Series {
+                name: label.to_string(),
+                points,
+                style,
+            });
+        }
+    }
+    for (k, (name, px, py)) in PEAKS.iter().enumerate() {
+        for (panel, level) in panels.iter_mut().zip([px, py]) {
+            panel.series.push(plot::Series {
+                name: format!("{name} peak"),
+                points: vec![(0.0, *level), (t_end, *level)],
+                style: runs.len() + k,
+            });
+        }
+    }
+    plot::line_plot(Path::new(png), 2, &panels)?;
+    Ok(())
+}
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    if args.first().map(String::as_str) == Some("--plot") {
+        let png = args.get(1).ok_or("--plot needs the PNG's path")?;
+        return plot_runs(png, &args[2..]);
+    }
     let n_thick: usize = common::arg(0, "N_THICK", 3)?;
     let youngs_modulus: f64 = common::arg(1, "E", 12e6)?;
     let poisson_ratio: f64 = common::arg(2, "NU", 0.4)?;
@@ -45,10 +120,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         / run.samples.len().max(1) as f64;
     let max_iterations = run.samples.iter().map(|s| s.iterations).max().unwrap_or(0);
     println!(
-        "{n_thick} across, E = {youngs_modulus:.3e} Pa, ν = {poisson_ratio}, ω = {relaxation} \
-         ({:?} particles): reached t = {reached:.4} s; peak tip displacement {:.1} mm \
+        "{n_thick} across, E = {youngs_modulus:.3e} Pa, ν = {poisson_ratio}, ω = {relaxation}, \
+         {:?} gradient, α = {}, {:?} clamp ({:?} particles): reached t = {reached:.4} s; peak tip displacement {:.1} mm \
          horizontal, {:.1} mm vertical; coupling iterations {iterations:.1} per step (most \
          {max_iterations}); {:.1} s{}",
+        solid.gradient,
+        solid.hourglass,
+        solid.clamp,
         run.particles,
         1e3 * px,
         1e3 * py,
@@ -66,9 +144,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     )?;
     common::write_csv(
         &out.join("summary.csv"),
-        "n_thick,E,nu,relaxation,t_end,reached_t,peak_dx,peak_dy,stopped,fluid_particles,gate_particles,wall_s",
+        "n_thick,E,nu,relaxation,gradient,alpha,clamp,t_end,reached_t,peak_dx,peak_dy,stopped,fluid_particles,gate_particles,wall_s",
         [format!(
-            "{n_thick},{youngs_modulus},{poisson_ratio},{relaxation},{t_end},{reached:.5},{px:.6e},{py:.6e},\"{}\",{},{},{:.2}",
+            "{n_thick},{youngs_modulus},{poisson_ratio},{relaxation},{:?},{},{:?},{t_end},{reached:.5},{px:.6e},{py:.6e},\"{}\",{},{},{:.2}",
+            solid.gradient,
+            solid.hourglass,
+            solid.clamp,
             run.stopped.as_deref().unwrap_or("").replace('"', "'"),
             run.particles.0,
             run.particles.1,
