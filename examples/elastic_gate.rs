@@ -121,8 +121,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let max_iterations = run.samples.iter().map(|s| s.iterations).max().unwrap_or(0);
     println!(
         "{n_thick} across, E = {youngs_modulus:.3e} Pa, ν = {poisson_ratio}, ω = {relaxation}, \
-         {:?} gradient, α = {}, {:?} clamp ({:?} particles): reached t = {reached:.4} s; peak tip displacement {:.1} mm \
-         horizontal, {:.1} mm vertical; coupling iterations {iterations:.1} per step (most \
+         {:?} gradient, α = {}, {:?} clamp ({:?} particles): reached t = {reached:.4} s; \
+         peak tip displacement {:.1} mm horizontal, {:.1} mm vertical; coupling iterations {iterations:.1} per step (most \
          {max_iterations}); {:.1} s{}",
         solid.gradient,
         solid.hourglass,

@@ -293,44 +293,40 @@ impl<const D: usize> QuadraticHourglass<D> {
         self.g.resize(n, zero);
         self.r.resize(n, zero);
         self.eps.resize(input.neighbours.len(), Vector::zeros());
-        // Each chunk of particles owns the contiguous run of its pair entries.
-        let mut eps_chunks = Vec::with_capacity(n.div_ceil(chunk));
+        // One task per chunk of particles, with the contiguous run of its pair entries.
         let mut rest = self.eps.as_mut_slice();
-        for start in (0..n).step_by(chunk) {
-            let end = (start + chunk).min(n);
-            let (head, tail) = rest.split_at_mut(input.offsets[end] - input.offsets[start]);
-            eps_chunks.push(head);
+        let mut tasks = Vec::with_capacity(n.div_ceil(chunk));
+        for (c, ((g, r), e)) in self
+            .g
+            .chunks_mut(chunk)
+            .zip(self.r.chunks_mut(chunk))
+            .zip(energy.chunks_mut(chunk))
+            .enumerate()
+        {
+            let start = c * chunk;
+            let pairs = input.offsets[start + g.len()] - input.offsets[start];
+            let (eps, tail) = rest.split_at_mut(pairs);
             rest = tail;
+            tasks.push((start, g, r, e, eps));
         }
         let (c_ab, m_ab) = (&self.c_ab, &self.m_ab);
-        let work = |c: usize,
-                    g: &mut [Columns<D>],
-                    r: &mut [Columns<D>],
-                    e: &mut [f64],
-                    eps: &mut [Vector<D>]| {
-            let first = input.offsets[c * chunk];
-            for (l, ((g, r), e)) in g.iter_mut().zip(r).zip(e).enumerate() {
-                let a = c * chunk + l;
+        let work = |(start, g, r, e, eps): (
+            usize,
+            &mut [Columns<D>],
+            &mut [Columns<D>],
+            &mut [f64],
+            &mut [Vector<D>],
+        )| {
+            let first = input.offsets[start];
+            for (a, ((g, r), e)) in (start..).zip(g.iter_mut().zip(r).zip(e)) {
                 let pairs = input.offsets[a] - first..input.offsets[a + 1] - first;
                 (*g, *r, *e) = Self::particle(c_ab, m_ab, input, a, &mut eps[pairs]);
             }
         };
         if parallel {
-            self.g
-                .par_chunks_mut(chunk)
-                .zip(self.r.par_chunks_mut(chunk))
-                .zip(energy.par_chunks_mut(chunk))
-                .zip(eps_chunks)
-                .enumerate()
-                .for_each(|(c, (((g, r), e), eps))| work(c, g, r, e, eps));
+            tasks.into_par_iter().for_each(work);
         } else {
-            self.g
-                .chunks_mut(chunk)
-                .zip(self.r.chunks_mut(chunk))
-                .zip(energy.chunks_mut(chunk))
-                .zip(eps_chunks)
-                .enumerate()
-                .for_each(|(c, (((g, r), e), eps))| work(c, g, r, e, eps));
+            tasks.into_iter().for_each(work);
         }
     }
 
