@@ -16,7 +16,8 @@
 //! plate (the solid's own error, in seconds instead of minutes) and writes `dry.csv`.
 //! Otherwise it writes `deflection_<n>.csv` step by step as the run goes (t, mid-span
 //! deflection at the step's end and its mean over the step's solid sub-steps, interface force
-//! over the column's weight, solid sub-steps) per resolution and `summary.csv` (resolution,
+//! over the column's weight, solid sub-steps, growth of the water–plate gap at mid-span in
+//! spacings) per resolution and `summary.csv` (resolution,
 //! relaxation, step cap, damping, mean deflection, error, the dry plate's deflection and the
 //! coupled run's difference from it, particles, steps, wall time).
 //! Without relaxation (`RELAXATION=1`) the explicit coupling blows up at 3 particles across
@@ -76,13 +77,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let mut csv = std::io::BufWriter::new(std::fs::File::create(&path)?);
         writeln!(
             csv,
-            "t,deflection,step_mean_deflection,force_over_weight,substeps"
+            "t,deflection,step_mean_deflection,force_over_weight,substeps,gap"
         )?;
         let run = hydrostatic_plate_with(&case, &mut |s| {
             writeln!(
                 csv,
-                "{:.6},{:.6e},{:.6e},{:.6},{}",
-                s.t, s.deflection, s.step_mean_deflection, s.force_over_weight, s.substeps
+                "{:.6},{:.6e},{:.6e},{:.6},{},{:.6}",
+                s.t, s.deflection, s.step_mean_deflection, s.force_over_weight, s.substeps, s.gap
             )
             .and_then(|()| csv.flush())
             .map_err(|e| format!("cannot write {}: {e}", path.display()))

@@ -520,6 +520,12 @@ pub struct PlateSample {
     /// Time mean of the mid-span deflection over the step's solid sub-steps (m), by the
     /// trapezoidal rule.
     pub step_mean_deflection: f64,
+    /// Growth of the water–plate gap over the middle fifth of the span, in spacings: the
+    /// mean height of the water's lowest row (particles less than `1.5 Δx` above the
+    /// plate's top row) above the plate's top row, less the `Δx` between them at the start. The
+    /// interface force falls by about 1.3 times this (docs/ARCHITECTURE.md, "Coupling a
+    /// stiff plate"); the water's wall condition does not see it.
+    pub gap: f64,
 }
 
 /// Result of [`hydrostatic_plate`].
@@ -559,6 +565,9 @@ impl HydrostaticPlateRun {
 struct PlateRecorder<'a> {
     mid: Vec<usize>,
     reference: Vec<Vector<2>>,
+    /// The plate's top-row particles over the middle fifth of the span.
+    top: Vec<usize>,
+    dx: f64,
     weight: f64,
     integral: Arc<Mutex<DeflectionIntegral>>,
     samples: Vec<PlateSample>,
@@ -580,10 +589,28 @@ impl<K: Kernel<2>> Observer<K, 2> for PlateRecorder<'_> {
             force_over_weight: report.force_on_structures[1] / self.weight,
             substeps: report.max_substeps,
             step_mean_deflection: step.integral / step.duration,
+            gap: self.gap(x, &sim.fluid().particles.position),
         };
         (self.on_sample)(&sample)?;
         self.samples.push(sample);
         Ok(())
+    }
+}
+
+impl PlateRecorder<'_> {
+    /// [`PlateSample::gap`] with the plate's particles at `plate` and the water's at `water`.
+    fn gap(&self, plate: &[Vector<2>], water: &[Vector<2>]) -> f64 {
+        let mean = |ys: &mut dyn Iterator<Item = f64>| {
+            let (sum, n) = ys.fold((0.0, 0usize), |(s, n), y| (s + y, n + 1));
+            sum / n as f64
+        };
+        let surface = mean(&mut self.top.iter().map(|&i| plate[i][1]));
+        let (l, _, _) = PLATE;
+        let lowest = mean(&mut water.iter().filter_map(|x| {
+            let middle = (x[0] - 0.5 * l).abs() <= 0.1 * l;
+            (middle && x[1] < surface + 1.5 * self.dx).then_some(x[1])
+        }));
+        (lowest - surface) / self.dx - 1.0
     }
 }
 
@@ -738,8 +765,16 @@ pub fn hydrostatic_plate_with(
         })
         .max_dt(case.max_dt)
         .build()?;
+    let top = (0..reference.len())
+        .filter(|&i| {
+            let x = reference[i];
+            (x[1] + 0.5 * dx).abs() < 1e-9 && (x[0] - 0.5 * l).abs() <= 0.1 * l
+        })
+        .collect();
     let mut rec = PlateRecorder {
         mid,
+        top,
+        dx,
         reference,
         weight: rho * 9.81 * depth * l,
         integral,
