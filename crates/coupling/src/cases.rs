@@ -523,8 +523,9 @@ pub struct PlateSample {
     /// Growth of the water–plate gap over the middle fifth of the span, in spacings: the
     /// mean height of the water's lowest row (particles less than `1.5 Δx` above the
     /// plate's top row) above the plate's top row, less the `Δx` between them at the start. The
-    /// interface force falls by about 1.3 times this (docs/ARCHITECTURE.md, "Coupling a
-    /// stiff plate"); the water's wall condition does not see it.
+    /// interface force falls by about 1.3 times this ([`fixed_floor_load`];
+    /// docs/ARCHITECTURE.md, "The water–plate gap"); the water's wall condition does not see
+    /// it.
     pub gap: f64,
 }
 
@@ -600,18 +601,99 @@ impl<K: Kernel<2>> Observer<K, 2> for PlateRecorder<'_> {
 impl PlateRecorder<'_> {
     /// [`PlateSample::gap`] with the plate's particles at `plate` and the water's at `water`.
     fn gap(&self, plate: &[Vector<2>], water: &[Vector<2>]) -> f64 {
-        let mean = |ys: &mut dyn Iterator<Item = f64>| {
-            let (sum, n) = ys.fold((0.0, 0usize), |(s, n), y| (s + y, n + 1));
-            sum / n as f64
-        };
-        let surface = mean(&mut self.top.iter().map(|&i| plate[i][1]));
+        let surface = self.top.iter().map(|&i| plate[i][1]).sum::<f64>() / self.top.len() as f64;
         let (l, _, _) = PLATE;
-        let lowest = mean(&mut water.iter().filter_map(|x| {
-            let middle = (x[0] - 0.5 * l).abs() <= 0.1 * l;
-            (middle && x[1] < surface + 1.5 * self.dx).then_some(x[1])
-        }));
-        (lowest - surface) / self.dx - 1.0
+        let (sum, n) = water
+            .iter()
+            .filter(|x| (x[0] - 0.5 * l).abs() <= 0.1 * l && x[1] < surface + 1.5 * self.dx)
+            .fold((0.0, 0usize), |(s, n), x| (s + x[1], n + 1));
+        (sum / n as f64 - surface) / self.dx - 1.0
     }
+}
+
+/// The plate's lattice at spacing `dx`: `L × t` and three spacings past each end (the
+/// clamps), its top at `y = −drop` (the water's floor at `y = 0`).
+fn plate_lattice(dx: f64, drop: f64) -> floe_kernel::Result<Vec<Vector<2>>> {
+    let (l, thick, _) = PLATE;
+    let clamp = 3.0 * dx;
+    lattice::fill_box(
+        Vector::<2>::new(-clamp, -thick - drop),
+        Vector::<2>::new(l + clamp, -drop),
+        dx,
+    )
+}
+
+/// The water column of [`HydrostaticPlate`] at spacing `dx`: `L` wide, `H` deep, side walls
+/// (no floor: the plate is the floor) four spacings higher than the water.
+fn plate_tank(dx: f64) -> Result<Tank> {
+    let (l, _, depth) = PLATE;
+    water_tank(l, depth, depth + 4.0 * dx, dx, false, |_| false)
+}
+
+/// Load of the water column of [`HydrostaticPlate`] on a fixed floor ([`fixed_floor_load`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FloorLoad {
+    /// Vertical interface force on the whole floor over the column's weight `ρ_f g H L`
+    /// (positive downwards).
+    pub whole: f64,
+    /// The same over the floor's particles between the clamps, `0 < x < L`.
+    pub between_clamps: f64,
+    /// Fluid particles.
+    pub fluid_particles: usize,
+    /// Steps taken.
+    pub steps: u64,
+}
+
+/// The load the water column of [`HydrostaticPlate`] at rest puts on a fixed floor: the
+/// plate's lattice at `n_thick` particles across (clamps included) made a fixed rigid body
+/// and lowered by `drop` spacings under the water's lattice, the interface force of eq. 13
+/// ([`crate::interface_pressure_force`]) after `t_end` seconds. The water's wall condition
+/// keeps it at rest whatever the gap; the force falls with the gap (docs/ARCHITECTURE.md,
+/// "The water–plate gap").
+///
+/// # Errors
+/// `n_thick < 3`; scene construction errors and any step error.
+pub fn fixed_floor_load(n_thick: usize, drop: f64, t_end: f64) -> Result<FloorLoad> {
+    let (l, thick, depth) = PLATE;
+    let bad = || crate::Error::InvalidParameter {
+        name: "n_thick",
+        value: n_thick as f64,
+        rule: "the hydrostatic plate needs at least 3 particles across",
+    };
+    if n_thick < 3 {
+        return Err(bad());
+    }
+    let dx = thick / n_thick as f64;
+    let floor = plate_lattice(dx, drop * dx).map_err(|_| bad())?;
+    let g = Vector::<2>::new(0.0, -9.81);
+    let density = HydrostaticPlate::material().density;
+    let body = RigidBody::from_lattice(floor, dx, density, Constraint::Fixed, g)
+        .map_err(structure_error(0))?;
+    let tank = plate_tank(dx)?;
+    let fluid_particles = tank.fluid.particles.len();
+    let mut sim = SimulationBuilder::new(tank.isph, tank.fluid)
+        .wall(tank.walls)
+        .structure(Box::new(body))
+        .build()?;
+    let steps = sim.run(t_end, &mut [])?;
+    let (x, f) = (
+        sim.structure(0).ok_or(bad())?.positions(),
+        sim.structure_forces(0).ok_or(bad())?,
+    );
+    let weight = 1000.0 * 9.81 * depth * l;
+    let whole: f64 = f.iter().map(|f| f[1]).sum();
+    let between: f64 = x
+        .iter()
+        .zip(f)
+        .filter(|(x, _)| x[0] > 0.0 && x[0] < l)
+        .map(|(_, f)| f[1])
+        .sum();
+    Ok(FloorLoad {
+        whole: -whole / weight,
+        between_clamps: -between / weight,
+        fluid_particles,
+        steps,
+    })
 }
 
 /// The plate of a [`HydrostaticPlate`] case at its `n_thick` particles across:
@@ -639,13 +721,7 @@ impl ClampedPlate {
             return Err(bad());
         }
         let dx = thick / n_thick as f64;
-        let clamp = 3.0 * dx;
-        let points = lattice::fill_box(
-            Vector::<2>::new(-clamp, -thick),
-            Vector::<2>::new(l + clamp, 0.0),
-            dx,
-        )
-        .map_err(|_| bad())?;
+        let points = plate_lattice(dx, 0.0).map_err(|_| bad())?;
         let model =
             SaintVenantKirchhoff::new(HydrostaticPlate::material()).map_err(structure_error(0))?;
         let kernel = CubicSpline::<2>::new(1.3 * dx).map_err(|_| bad())?;
@@ -739,7 +815,7 @@ pub fn hydrostatic_plate_with(
     let plate = ClampedPlate::new(case, case.solid.background_damping)?;
     let dx = plate.dx;
     let rho = 1000.0;
-    let tank = water_tank(l, depth, depth + 4.0 * dx, dx, false, |_| false)?;
+    let tank = plate_tank(dx)?;
     let ClampedPlate {
         body,
         reference,
