@@ -5,12 +5,14 @@
 //! ```text
 //! cargo run --release --example floating_box -- [DENSITY_RATIO=0.5] [N_DEPTH=20] [T_END=3] [RELAXATION=1] [OUT_DIR] [ITERATIONS=1]
 //! ```
-//! Measured (dev build, issue 6): the box does not oscillate about its equilibrium — after
-//! its first excursion (lowest point at t = 0.34 s at 20 over the depth, 0.37 s at 40, ratio
-//! 0.5; 0.40 s at ratio 0.917) it creeps back over ~2 s without crossing it again, so
-//! `heave_period` finds no period; twice the first excursion's time is 0.68 / 0.73 s
-//! (ratio 0.5, 20 / 40 over the depth) and 0.80 s (0.917) against estimates of 0.79 s and
-//! 0.92 s.
+//! Measured (release, `InterfacePressure::Renormalised`, issue 6): the box oscillates about
+//! its equilibrium at a heave period of 0.654 s at 20 particles over the depth and 0.645 s at
+//! 40 (ratio 0.5; 0.712 s at 0.917), 18% and 22% under the high-frequency added-mass
+//! estimates 0.794 s and 0.918 s, and the oscillation decays slowly in the closed tank
+//! (±1.4 mm over t ∈ [2, 3] s after ±5.7 mm in the first second; the radiated waves come back
+//! off the walls). With the symmetric sum of eq. 13 (`InterfacePressure::Symmetric`) the box
+//! did not oscillate: after its first excursion it crept back over ~2 s without crossing the
+//! equilibrium, held by that sum's dependence on the water–box gap.
 //!
 //! Writes `draft.csv` (t, draft, height of the box's bottom, vertical force over weight, box speed, Newton residual) and
 //! `summary.csv` (draft vs Archimedes, heave period vs the estimate, cost).

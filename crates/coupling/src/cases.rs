@@ -1,7 +1,10 @@
 //! Validation cases of the coupling, shared by tests (and, later, examples and the
 //! validation study).
 
-use crate::{CouplingIterations, Observer, Result, Simulation, SimulationBuilder, StepReport};
+use crate::{
+    CouplingIterations, InterfacePressure, Observer, Result, Simulation, SimulationBuilder,
+    StepReport,
+};
 use floe_elastic::{
     Constraint, ElasticBody, ElasticParams, HarmonicTranslation, Material, RigidBody,
     SaintVenantKirchhoff, Structure,
@@ -647,13 +650,18 @@ pub struct FloorLoad {
 /// The load the water column of [`HydrostaticPlate`] at rest puts on a fixed floor: the
 /// plate's lattice at `n_thick` particles across (clamps included) made a fixed rigid body
 /// and lowered by `drop` spacings under the water's lattice, the interface force of eq. 13
-/// ([`crate::interface_pressure_force`]) after `t_end` seconds. The water's wall condition
-/// keeps it at rest whatever the gap; the force falls with the gap (docs/ARCHITECTURE.md,
-/// "The water–plate gap").
+/// summed as `pressure` says ([`InterfacePressure`]) after `t_end` seconds. The water's
+/// wall condition keeps it at rest whatever the gap; the symmetric sum falls with the gap,
+/// the renormalised one does not (docs/ARCHITECTURE.md, "The water–plate gap").
 ///
 /// # Errors
 /// `n_thick < 3`; scene construction errors and any step error.
-pub fn fixed_floor_load(n_thick: usize, drop: f64, t_end: f64) -> Result<FloorLoad> {
+pub fn fixed_floor_load(
+    n_thick: usize,
+    drop: f64,
+    t_end: f64,
+    pressure: InterfacePressure,
+) -> Result<FloorLoad> {
     let (l, thick, depth) = PLATE;
     let bad = || crate::Error::InvalidParameter {
         name: "n_thick",
@@ -674,6 +682,7 @@ pub fn fixed_floor_load(n_thick: usize, drop: f64, t_end: f64) -> Result<FloorLo
     let mut sim = SimulationBuilder::new(tank.isph, tank.fluid)
         .wall(tank.walls)
         .structure(Box::new(body))
+        .interface_pressure(pressure)
         .build()?;
     let steps = sim.run(t_end, &mut [])?;
     let (x, f) = (

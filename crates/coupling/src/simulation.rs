@@ -5,13 +5,18 @@ use crate::{Error, Module, Result};
 use floe_elastic::{Motion, Structure};
 use floe_heat::{Heat, ThermalMaterial, ThermalSet};
 use floe_isph::{Boundary, Fluid, Isph};
-use floe_kernel::{CellGrid, Kernel, NeighbourList, Pairs, ParticleSet, Periodicity, Vector};
+use floe_kernel::{CellGrid, Kernel, NeighbourList, ParticleSet, Periodicity, Vector};
 
 mod contact;
+mod interface;
 mod mooring;
 mod state;
 
 pub use contact::{CONTACT_OMEGA_DT, wall_contact_force};
+pub use interface::{
+    InterfacePressure, SCALE_BOUNDS, interface_pressure_force, interface_viscous_force,
+    uniform_pressure_scale,
+};
 pub use mooring::Mooring;
 pub use state::{HeatState, SimulationState, SolidState, WallState};
 
@@ -347,6 +352,7 @@ pub struct SimulationBuilder<K: Kernel<D>, const D: usize> {
     boundary_acceleration: bool,
     relaxation: f64,
     coupling: CouplingIterations,
+    interface_pressure: InterfacePressure,
 }
 
 impl<K: Kernel<D>, const D: usize> SimulationBuilder<K, D> {
@@ -363,7 +369,15 @@ impl<K: Kernel<D>, const D: usize> SimulationBuilder<K, D> {
             boundary_acceleration: false,
             relaxation: 1.0,
             coupling: CouplingIterations::default(),
+            interface_pressure: InterfacePressure::default(),
         }
+    }
+
+    /// How the interface pressure force is summed ([`InterfacePressure`]); default
+    /// [`InterfacePressure::Renormalised`], which does not depend on the water–solid gap.
+    pub fn interface_pressure(mut self, form: InterfacePressure) -> Self {
+        self.interface_pressure = form;
+        self
     }
 
     /// Strong coupling by iterations within each step ([`CouplingIterations`]); default one
@@ -704,6 +718,8 @@ impl<K: Kernel<D>, const D: usize> SimulationBuilder<K, D> {
             solids,
             thermal,
             fluid_force: Vec::new(),
+            interface_pressure: self.interface_pressure,
+            interface_scale: Vec::new(),
             max_dt: self.max_dt,
             boundary_acceleration: self.boundary_acceleration,
             relaxation: self.relaxation,
@@ -767,6 +783,9 @@ pub struct Simulation<K: Kernel<D>, const D: usize> {
     wall_grids: Vec<CellGrid<D>>,
     /// Per fluid particle, the sum of the interface forces the solids exert on it.
     fluid_force: Vec<Vector<D>>,
+    interface_pressure: InterfacePressure,
+    /// Per fluid particle, the scale of its interface pressure pairs in the last step.
+    interface_scale: Vec<f64>,
     max_dt: f64,
     boundary_acceleration: bool,
     relaxation: f64,
@@ -776,47 +795,6 @@ pub struct Simulation<K: Kernel<D>, const D: usize> {
     last_good: Snapshot<D>,
     halted: Option<(u64, f64)>,
     modules: Modules,
-}
-
-/// The pressure force between a solid particle `a` and a fluid particle `f` (PHYSICS.md
-/// eq. 13, pressure part), in the symmetric SPH form
-///
-/// `F_af = −V_a V_f (P_a + P_f) ∇_a W_af`,  `∇_a W_af = (1/r)(dW/dr) r_af`, `r_af = r_a − r_f`,
-///
-/// with `P_a` the solid particle's pressure extrapolated by the fluid (Adami et al. 2012).
-/// The force on `f` from `a` is `F_fa = −F_af` exactly: the expression is symmetric in the
-/// pair except for `r_af = −r_fa`. Summed over a solid whose boundary pressures continue the
-/// fluid's pressure field, `Σ_a Σ_f F_af ≈ −∮ P n dS`, the pressure force on its surface.
-pub fn interface_pressure_force<K: Kernel<D>, const D: usize>(
-    kernel: &K,
-    v_a: f64,
-    v_f: f64,
-    p_a: f64,
-    p_f: f64,
-    r_af: &Vector<D>,
-    r: f64,
-) -> Vector<D> {
-    r_af * (-(v_a * v_f) * (p_a + p_f) * kernel.grad_factor(r))
-}
-
-/// The viscous force between a solid particle `a` and a fluid particle `f` (PHYSICS.md
-/// eq. 14's fluid–solid term, in the Morris et al. (1997) form of the fluid's own viscosity,
-/// eq. 5, with the solid particle moving at its own velocity):
-///
-/// `F_af = ρ₀ V_a V_f 2ν u_af (r_af · ∇_a W_af) / (r² + ε²)`,  `u_af = u_a − u_f`,
-///
-/// (`r_af · ∇_a W_af ≤ 0`: a drag on the solid along its velocity relative to the fluid).
-/// Antisymmetric in the pair like [`interface_pressure_force`]: `F_fa = −F_af` exactly.
-pub fn interface_viscous_force<K: Kernel<D>, const D: usize>(
-    kernel: &K,
-    rho0_nu: f64,
-    eps2: f64,
-    v_a: f64,
-    v_f: f64,
-    u_af: Vector<D>,
-    r: f64,
-) -> Vector<D> {
-    u_af * (2.0 * rho0_nu * (v_a * v_f) * kernel.grad_factor(r) * (r * r) / (r * r + eps2))
 }
 
 impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
@@ -1380,53 +1358,6 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
         th.converted += count;
         th.converted_mass += mass;
         Ok((count, mass))
-    }
-
-    /// Computes the interface force on every solid particle and the opposite sums on the
-    /// fluid particles ([`interface_pressure_force`]); returns the two totals, each summed
-    /// in a fixed order.
-    fn interface_forces(&mut self) -> floe_kernel::Result<(Vector<D>, Vector<D>)> {
-        let kernel = self.isph.kernel();
-        let periodicity = Periodicity::<D>::none();
-        let rho0 = self.isph.params().rest_density;
-        let rho0_nu = rho0 * self.isph.params().viscosity;
-        let eps2 = (self.isph.params().epsilon * kernel.h()).powi(2);
-        let xf = &self.fluid.particles.position;
-        let uf = &self.fluid.particles.velocity;
-        let mf = &self.fluid.particles.mass;
-        let pf = &self.fluid.pressure;
-        self.fluid_force.clear();
-        self.fluid_force.resize(xf.len(), Vector::zeros());
-        let (mut on_solids, mut on_fluid) = (Vector::<D>::zeros(), Vector::<D>::zeros());
-        if self.solids.is_empty() {
-            return Ok((on_solids, on_fluid));
-        }
-        self.fluid_grid.build(xf)?;
-        for s in &mut self.solids {
-            let xs = s.body.positions();
-            let vs = s.body.volumes();
-            let us = s.body.velocities();
-            let ps = &s.pressure;
-            self.fluid_grid.neighbours_of(xs, &mut s.to_fluid)?;
-            s.force.iter_mut().for_each(|f| *f = Vector::zeros());
-            let pairs = Pairs::new(xs, xf, &s.to_fluid, &periodicity)?;
-            pairs.gather(&mut s.force, |a, f, r_af, r| {
-                let vf = mf[f] / rho0;
-                interface_pressure_force(kernel, vs[a], vf, ps[a], pf[f], r_af, r)
-                    + interface_viscous_force(kernel, rho0_nu, eps2, vs[a], vf, us[a] - uf[f], r)
-            })?;
-            s.grid.build(xs)?;
-            s.grid.neighbours_of(xf, &mut s.from_fluid)?;
-            let pairs = Pairs::new(xf, xs, &s.from_fluid, &periodicity)?;
-            pairs.gather(&mut self.fluid_force, |f, a, r_fa, r| {
-                let vf = mf[f] / rho0;
-                interface_pressure_force(kernel, vf, vs[a], pf[f], ps[a], r_fa, r)
-                    + interface_viscous_force(kernel, rho0_nu, eps2, vf, vs[a], uf[f] - us[a], r)
-            })?;
-            on_solids = s.force.iter().fold(on_solids, |acc, f| acc + f);
-        }
-        on_fluid = self.fluid_force.iter().fold(on_fluid, |acc, f| acc + f);
-        Ok((on_solids, on_fluid))
     }
 
     /// Runs until `t_end`, calling each observer after every step; the last steps are evened

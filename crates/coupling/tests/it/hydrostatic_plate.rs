@@ -3,7 +3,10 @@
 //! The mid-span deflection averaged over t ∈ [0.25, 0.5] s is compared with plate theory,
 //! `−q L⁴/(384 D)` = −7.06·10⁻⁵ m, and with the same plate relaxed dry under the same load.
 
-use floe_coupling::cases::{HydrostaticPlate, dry_plate_deflection, hydrostatic_plate};
+use floe_coupling::InterfacePressure;
+use floe_coupling::cases::{
+    HydrostaticPlate, dry_plate_deflection, fixed_floor_load, hydrostatic_plate,
+};
 use floe_elastic::ElasticParams;
 
 /// CI resolution: 3 particles through the plate (Δx = 16.7 mm; 7200 fluid particles),
@@ -68,5 +71,47 @@ fn hydrostatic_plate_mid_span_deflection_matches_plate_theory_and_the_dry_plate(
     assert!(
         coupling.abs() <= 0.01,
         "error against the dry plate {coupling}"
+    );
+}
+
+/// The plate's water column at rest on a fixed floor (the plate's lattice at 4 across as a
+/// fixed rigid body; `fixed_floor_load`), on the water's lattice and lowered by 5% of a
+/// spacing — in the coupled plate runs the water's first row drifts 2–4% of a spacing off
+/// the plate (docs/ARCHITECTURE.md, "The water–plate gap"); the water stays at rest either
+/// way. The floor's load over the column's weight, after 0.1 s:
+/// - renormalised (the default): the gap moves it by at most 0.5%, a tenth of what it does
+///   to eq. 13's symmetric sum (measured 1.00714 → 1.00602, −0.11%);
+/// - on the lattice, within 1% of the weight (measured +0.71%: the symmetric form's lattice
+///   error next to the clamps, +0.10% between them, where the scale is 1);
+/// - the symmetric sum, as a check that the case sees the gap: at least 3% less load
+///   (measured 1.00714 → 0.94252, −6.4%).
+#[test]
+fn a_fixed_floor_carries_the_water_column_whatever_the_gap() {
+    let load = |drop: f64, form: InterfacePressure| fixed_floor_load(4, drop, 0.1, form).unwrap();
+    let (on, off) = (
+        load(0.0, InterfacePressure::Renormalised),
+        load(0.05, InterfacePressure::Renormalised),
+    );
+    let (sym_on, sym_off) = (
+        load(0.0, InterfacePressure::Symmetric),
+        load(0.05, InterfacePressure::Symmetric),
+    );
+    println!(
+        "fixed floor, 4 across: load / weight on the lattice {:.5}, lowered 5% of a spacing \
+         {:.5} (symmetric sum {:.5}, {:.5}); {} fluid particles",
+        on.whole, off.whole, sym_on.whole, sym_off.whole, on.fluid_particles
+    );
+    assert!(
+        (off.whole / on.whole - 1.0).abs() <= 0.005,
+        "{} → {}",
+        on.whole,
+        off.whole
+    );
+    assert!((on.whole - 1.0).abs() <= 0.01, "load {}", on.whole);
+    assert!(
+        sym_off.whole / sym_on.whole - 1.0 <= -0.03,
+        "{} → {}",
+        sym_on.whole,
+        sym_off.whole
     );
 }
