@@ -25,12 +25,15 @@ use floe_elastic::ElasticParams;
 /// ringing).
 ///
 /// Two checks:
-/// - against plate theory, the 5%: measured +2.98%. Plate theory leaves out the
+/// - against plate theory, the 5%: measured +3.27%. Plate theory leaves out the
 ///   shear deflection, which Timoshenko's beam puts at `4 E'/(κ G) (t/L)²` ≈ +3.4% of it
 ///   here (`κ = 5/6`, plane strain); the solid's own error is the dry plate's +3.20%;
 /// - against the same plate without water under the column's hydrostatic load,
 ///   [`dry_plate_deflection`]: the coupling's own error, the solid's discretisation error
-///   taken out. Measured −0.22% (−1.83% without the damping; −0.51% damped at 4 across).
+///   taken out. Measured +0.06% with the renormalised interface pressure (+0.23% damped at
+///   4 across); with the symmetric sum −0.22% (−1.83% without the damping; −0.51% damped at
+///   4 across), whose dependence on the water–plate gap the ringing plate's lift of the
+///   water turned into a lost load.
 ///   The tolerance, 1%, allows the load's place (the dry load acts on the top particles,
 ///   the water's pressure on the particles within the kernel's reach of the interface) and
 ///   what is left of the ringing in the window; a coupling that gets the load wrong by more
