@@ -16,6 +16,7 @@ use floe_kernel::{
 use std::sync::{Arc, Mutex};
 use time_mean::{DeflectionIntegral, TimeMeanDeflection, mean_vertical_displacement};
 
+mod tank_heave;
 mod time_mean;
 
 /// A tank swaying horizontally as `x(t) = A (1 − cos ωt)`: at rest at t = 0, its speed
@@ -69,6 +70,9 @@ pub struct BoxSample {
     pub draft: f64,
     /// Height of the box's bottom (lowest particle centre minus half a spacing; m).
     pub bottom: f64,
+    /// Height of the box's centre of mass (m): its heave, without the roll that moves the
+    /// lowest particle.
+    pub centre: f64,
     /// Vertical interface force on the box over its weight.
     pub force_over_weight: f64,
     /// Vertical contact force of the walls on the box over its weight
@@ -180,6 +184,14 @@ impl<K: Kernel<2>> Observer<K, 2> for Recorder {
             .fold(f64::INFINITY, f64::min)
             - 0.5 * self.dx;
         let level = if n > 0 { sum / n as f64 } else { f64::NAN };
+        let masses = body.masses();
+        let centre = body
+            .positions()
+            .iter()
+            .zip(masses)
+            .map(|(p, m)| p[1] * m)
+            .sum::<f64>()
+            / masses.iter().sum::<f64>();
         let scale: f64 = sim
             .structure_forces(0)
             .ok_or("no box")?
@@ -205,6 +217,7 @@ impl<K: Kernel<2>> Observer<K, 2> for Recorder {
             t: report.time,
             draft: level - bottom,
             bottom,
+            centre,
             force_over_weight: report.force_on_structures[1] / self.weight,
             contact_over_weight: report.contact_on_structures[1] / self.weight,
             max_speed: fluid
@@ -876,13 +889,13 @@ pub fn hydrostatic_plate_with(
 }
 
 /// The heave period of a [`FloatingBox`] run (s): twice the mean spacing of the first
-/// crossings of the box's bottom through its equilibrium height `equilibrium` (linearly
-/// interpolated between samples), over the first two periods (five crossings) or as many as
-/// there are; `None` with fewer than three crossings.
+/// crossings of the box's centre of mass ([`BoxSample::centre`]) through its equilibrium
+/// height `equilibrium` (linearly interpolated between samples), over the first two periods
+/// (five crossings) or as many as there are; `None` with fewer than three crossings.
 pub fn heave_period(samples: &[BoxSample], equilibrium: f64) -> Option<f64> {
     let mut crossings = Vec::new();
     for w in samples.windows(2) {
-        let (a, b) = (w[0].bottom - equilibrium, w[1].bottom - equilibrium);
+        let (a, b) = (w[0].centre - equilibrium, w[1].centre - equilibrium);
         if a != 0.0 && a.signum() != b.signum() {
             crossings.push(w[0].t + (w[1].t - w[0].t) * a / (a - b));
             if crossings.len() == 5 {
@@ -926,6 +939,37 @@ pub fn heave_period_estimate(case: &FloatingBox) -> f64 {
     let added = 0.5 * c_a * rho * std::f64::consts::PI * (0.5 * b).powi(2);
     let mass = case.density_ratio * rho * b * h;
     std::f64::consts::TAU * ((mass + added) / (rho * g * b)).sqrt()
+}
+
+/// The heave of a [`FloatingBox`] by linear potential flow in its closed tank
+/// ([`tank_heave`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TankHeave {
+    /// Natural heave period (s).
+    pub period: f64,
+    /// Added mass per unit length at that period (kg/m).
+    pub added_mass: f64,
+}
+
+/// The lowest natural heave period of a [`FloatingBox`] at its Archimedes draft in its
+/// closed tank by linear potential flow: `ω² (M + A(ω)) = ρ g B`, with the frequency-
+/// dependent added mass `A(ω)` of the box in the tank by matched eigenfunction expansions
+/// (30 modes a region; `cases/tank_heave.rs`). Unlike [`heave_period_estimate`] it counts
+/// the frequency, the depth under the box and the tank's walls, which return the radiated
+/// waves: the box's heave is a mode of box and tank together (for the 0.6 m tank of the
+/// tests, 0.711 s at density ratio 0.5 against the estimate's 0.794 s; the tank's first
+/// symmetric sloshing mode without the box has 0.63 s). `None` if no root is found below
+/// four times `√(ρ g B / M)`.
+pub fn tank_heave(case: &FloatingBox) -> Option<TankHeave> {
+    let (b, h) = case.size;
+    let mass = case.density_ratio * 1000.0 * b * h;
+    let draft = case.density_ratio * h;
+    let (omega, added_mass) =
+        tank_heave::lowest_heave(0.5 * case.tank_width, case.depth, 0.5 * b, draft, mass, 30)?;
+    Some(TankHeave {
+        period: std::f64::consts::TAU / omega,
+        added_mass,
+    })
 }
 
 /// An ice block held in still warm water in an insulated tank (issue 6, "melting block"):

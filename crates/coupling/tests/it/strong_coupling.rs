@@ -6,7 +6,7 @@
 
 use floe_coupling::CouplingIterations;
 use floe_coupling::cases::{
-    FloatingBox, FloatingBoxRun, floating_box, heave_period, heave_period_estimate,
+    FloatingBox, FloatingBoxRun, floating_box, heave_period, heave_period_estimate, tank_heave,
 };
 
 /// The floating box of `tests/it/floating_box.rs` (0.2 m × 0.1 m in a 0.6 m wide tank of
@@ -67,13 +67,15 @@ fn iterated_coupling_floats_a_light_box() {
     }
     let late: Vec<_> = run.samples.iter().filter(|s| s.t >= 1.0).collect();
     let draft = late.iter().map(|s| s.draft).sum::<f64>() / late.len() as f64;
-    let bottom = late.iter().map(|s| s.bottom).sum::<f64>() / late.len() as f64;
+    let centre = late.iter().map(|s| s.centre).sum::<f64>() / late.len() as f64;
     let iterations =
         run.samples.iter().map(|s| s.coupling.0).sum::<usize>() as f64 / run.samples.len() as f64;
-    let period = heave_period(&run.samples, bottom).expect("the box oscillates");
+    let period = heave_period(&run.samples, centre).expect("the box oscillates");
     let estimate = heave_period_estimate(&case);
+    let tank = tank_heave(&case).expect("a heave mode").period;
     println!(
-        "draft {draft:.5} m vs {:.5} m; period {period:.4} s vs {estimate:.4} s; {iterations:.1} iterations per step",
+        "draft {draft:.5} m vs {:.5} m; period {period:.4} s vs {estimate:.4} s (potential flow \
+         in the tank {tank:.4} s); {iterations:.1} iterations per step",
         run.archimedes
     );
     assert!((draft / run.archimedes - 1.0).abs() < 0.02);
