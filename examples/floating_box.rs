@@ -4,7 +4,7 @@
 //! the same tank.
 //!
 //! ```text
-//! cargo run --release --example floating_box -- [DENSITY_RATIO=0.5] [N_DEPTH=20] [T_END=3] [RELAXATION=1] [OUT_DIR] [ITERATIONS=1]
+//! cargo run --release --example floating_box -- [DENSITY_RATIO=0.5] [N_DEPTH=20] [T_END=3] [RELAXATION=1] [OUT_DIR] [ITERATIONS=1] [FREE=1]
 //! ```
 //! Measured (release, `InterfacePressure::Renormalised`, issue 6): the box oscillates about
 //! its equilibrium at a heave period of 0.654 s at 20 particles over the depth and 0.645 s at
@@ -32,6 +32,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let relaxation: f64 = common::arg(3, "RELAXATION", 1.0)?;
     let out = common::out_dir(4, "out/floating_box")?;
     let coupling_iterations: usize = common::arg(5, "ITERATIONS", 1)?;
+    // 0: heave only; 1: free to heave, sway and roll.
+    let free: u8 = common::arg(6, "FREE", 1)?;
     let (width, depth, size) = (0.6, 0.2, (0.2, 0.1));
     let dx = depth / n_depth as f64;
     // Released on the lattice with its draft rounded to whole spacings.
@@ -44,7 +46,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         initial_draft,
         n_depth,
         t_end,
-        free: true,
+        free: free != 0,
         relaxation,
         coupling_iterations,
         sway: None,
