@@ -12,7 +12,7 @@ pub enum InterfacePressure {
     /// Eq. 13 as printed, [`interface_pressure_force`] for every pair. The total depends at
     /// first order on the gap between the water's first row and the solid's surface row:
     /// under a 2 m column at rest a fixed floor lowered by 5% of a spacing takes 6.4% less
-    /// load at 4 particles across the plate, 6.5% at 8 (example `floor_load`), and the water
+    /// load at 4 and at 8 particles across the plate (example `floor_load`), and the water
     /// does not see the gap.
     Symmetric,
     /// Each fluid particle's pairs scaled by [`uniform_pressure_scale`] of its kernel sums,
