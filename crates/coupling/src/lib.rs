@@ -8,7 +8,9 @@
 //! walls are placed at the end of the step, the structures enter the fluid's pressure
 //! Poisson equation as moving boundaries, the fluid writes their boundary pressures, the
 //! pressure and viscous forces on the solid particles follow from pairwise antisymmetric
-//! forms of eqs. (13)–(14) ([`interface_pressure_force`], [`interface_viscous_force`]), each
+//! forms of eqs. (13)–(14) ([`interface_pressure_force`], [`interface_viscous_force`]; the
+//! pressure part renormalised per fluid particle so that it does not depend on the
+//! water–solid gap, [`InterfacePressure`]), each
 //! structure then advances over the fluid's `Δt` in its own sub-steps, heat is conducted
 //! across the fluid and the thermal structures (eqs. 11–12), and melted ice particles become
 //! fluid particles with their mass, momentum and enthalpy. [`Observer`]s see the whole state
