@@ -646,6 +646,26 @@ fn plate_tank(dx: f64) -> Result<Tank> {
     water_tank(l, depth, depth + 4.0 * dx, dx, false, |_| false)
 }
 
+/// The error for a hydrostatic plate with fewer than 3 particles across.
+fn bad_thickness(n_thick: usize) -> crate::Error {
+    crate::Error::InvalidParameter {
+        name: "n_thick",
+        value: n_thick as f64,
+        rule: "the hydrostatic plate needs at least 3 particles across",
+    }
+}
+
+/// The spacing `Δx = t / n_thick` of a hydrostatic plate `n_thick` particles across.
+///
+/// # Errors
+/// `n_thick < 3` ([`bad_thickness`]).
+fn plate_spacing(n_thick: usize) -> Result<f64> {
+    if n_thick < 3 {
+        return Err(bad_thickness(n_thick));
+    }
+    Ok(PLATE.1 / n_thick as f64)
+}
+
 /// Load of the water column of [`HydrostaticPlate`] on a fixed floor ([`fixed_floor_load`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FloorLoad {
@@ -675,16 +695,9 @@ pub fn fixed_floor_load(
     t_end: f64,
     pressure: InterfacePressure,
 ) -> Result<FloorLoad> {
-    let (l, thick, depth) = PLATE;
-    let bad = || crate::Error::InvalidParameter {
-        name: "n_thick",
-        value: n_thick as f64,
-        rule: "the hydrostatic plate needs at least 3 particles across",
-    };
-    if n_thick < 3 {
-        return Err(bad());
-    }
-    let dx = thick / n_thick as f64;
+    let (l, _, depth) = PLATE;
+    let bad = || bad_thickness(n_thick);
+    let dx = plate_spacing(n_thick)?;
     let floor = plate_lattice(dx, drop * dx).map_err(|_| bad())?;
     let g = Vector::<2>::new(0.0, -9.81);
     let density = HydrostaticPlate::material().density;
@@ -733,16 +746,9 @@ struct ClampedPlate {
 impl ClampedPlate {
     fn new(case: &HydrostaticPlate, damping: f64) -> Result<Self> {
         let n_thick = case.n_thick;
-        let (l, thick, _) = PLATE;
-        let bad = || crate::Error::InvalidParameter {
-            name: "n_thick",
-            value: n_thick as f64,
-            rule: "the hydrostatic plate needs at least 3 particles across",
-        };
-        if n_thick < 3 {
-            return Err(bad());
-        }
-        let dx = thick / n_thick as f64;
+        let (l, _, _) = PLATE;
+        let bad = || bad_thickness(n_thick);
+        let dx = plate_spacing(n_thick)?;
         let points = plate_lattice(dx, 0.0).map_err(|_| bad())?;
         let model =
             SaintVenantKirchhoff::new(HydrostaticPlate::material()).map_err(structure_error(0))?;
