@@ -5,12 +5,14 @@
 //! another SPH code gives 45.8 mm / 19.6 mm at E = 7.8 MPa.
 //!
 //! ```text
-//! cargo run --release --example elastic_gate -- [N_THICK=3] [E=12e6] [NU=0.4] [T_END=0.4] [RELAXATION=0.3] [OUT_DIR] [ITERATIONS=1] [GRADIENT=linear] [ALPHA=5] [CLAMP=particles]
+//! cargo run --release --example elastic_gate -- [N_THICK=3] [E=12e6] [NU=0.4] [T_END=0.4] [RELAXATION=0.3] [OUT_DIR] [ITERATIONS=1] [GRADIENT=linear] [ALPHA=5] [CLAMP=particles] [BASIN=open]
 //! ```
 //! `GRADIENT`, `ALPHA` and `CLAMP` are the gate's reference gradient, hourglass coefficient
-//! and clamp model as in the `hydrostatic_plate` example.
-//! Writes `tip.csv` (t, horizontal and vertical tip displacement) and `summary.csv` (peaks,
-//! how far the run got, the error that stopped it if any, cost).
+//! and clamp model as in the `hydrostatic_plate` example; `BASIN` the `x` (m) of a wall that
+//! closes the floor for long runs (`open`: the experiment's floor, ending at 0.5 m).
+//! Writes `tip.csv` (t, horizontal and vertical tip displacement, closest approaches) and
+//! `summary.csv` (peaks, the closest approaches over the run, how far the run got, the error
+//! that stopped it if any, cost).
 //!
 //! ```text
 //! cargo run --release --example elastic_gate -- --plot PNG LABEL=RUN_DIR [LABEL=RUN_DIR ...]
@@ -102,6 +104,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let out = common::out_dir(5, "out/elastic_gate")?;
     let coupling_iterations: usize = common::arg(6, "ITERATIONS", 1)?;
     let solid = solid::params(7)?;
+    let basin = match common::arg(10, "BASIN", "open".to_string())?.as_str() {
+        "open" => None,
+        x => Some(
+            x.parse::<f64>()
+                .map_err(|e| format!("BASIN = '{x}': {e} (give metres or open)"))?,
+        ),
+    };
     let run = elastic_gate(&ElasticGate {
         n_thick,
         youngs_modulus,
@@ -110,6 +119,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         relaxation,
         coupling_iterations,
         solid,
+        basin,
     })?;
     let peak = |f: fn(&floe::coupling::cases::GateSample) -> f64| {
         run.samples.iter().map(f).fold(0.0, f64::max)
@@ -119,11 +129,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let iterations = run.samples.iter().map(|s| s.iterations).sum::<usize>() as f64
         / run.samples.len().max(1) as f64;
     let max_iterations = run.samples.iter().map(|s| s.iterations).max().unwrap_or(0);
+    let closest = |f: fn(&floe::coupling::cases::Gaps) -> f64| {
+        run.samples.iter().map(|s| f(&s.gaps)).fold(1.0, f64::min)
+    };
+    let (fluid_gate, fluid_wall) = (closest(|g| g.fluid_solid), closest(|g| g.fluid_wall));
     println!(
         "{n_thick} across, E = {youngs_modulus:.3e} Pa, ν = {poisson_ratio}, ω = {relaxation}, \
          {:?} gradient, α = {}, {:?} clamp ({:?} particles): reached t = {reached:.4} s; \
          peak tip displacement {:.1} mm horizontal, {:.1} mm vertical; coupling iterations {iterations:.1} per step (most \
-         {max_iterations}); {:.1} s{}",
+         {max_iterations}); closest water to gate {fluid_gate:.3} Δx, to walls {fluid_wall:.3} Δx; {:.1} s{}",
         solid.gradient,
         solid.hourglass,
         solid.clamp,
@@ -137,19 +151,29 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     );
     common::write_csv(
         &out.join("tip.csv"),
-        "t,dx,dy,coupling_iterations",
-        run.samples
-            .iter()
-            .map(|s| format!("{:.6},{:.6e},{:.6e},{}", s.t, s.dx, s.dy, s.iterations)),
+        "t,dx,dy,coupling_iterations,fluid_gate_gap,fluid_wall_gap,gate_wall_gap",
+        run.samples.iter().map(|s| {
+            format!(
+                "{:.6},{:.6e},{:.6e},{},{:.4},{:.4},{:.4}",
+                s.t,
+                s.dx,
+                s.dy,
+                s.iterations,
+                s.gaps.fluid_solid,
+                s.gaps.fluid_wall,
+                s.gaps.solid_wall
+            )
+        }),
     )?;
     common::write_csv(
         &out.join("summary.csv"),
-        "n_thick,E,nu,relaxation,gradient,alpha,clamp,t_end,reached_t,peak_dx,peak_dy,stopped,fluid_particles,gate_particles,wall_s",
+        "n_thick,E,nu,relaxation,gradient,alpha,clamp,basin,t_end,reached_t,peak_dx,peak_dy,closest_fluid_gate,closest_fluid_wall,stopped,fluid_particles,gate_particles,wall_s",
         [format!(
-            "{n_thick},{youngs_modulus},{poisson_ratio},{relaxation},{:?},{},{:?},{t_end},{reached:.5},{px:.6e},{py:.6e},\"{}\",{},{},{:.2}",
+            "{n_thick},{youngs_modulus},{poisson_ratio},{relaxation},{:?},{},{:?},{},{t_end},{reached:.5},{px:.6e},{py:.6e},{fluid_gate:.4},{fluid_wall:.4},\"{}\",{},{},{:.2}",
             solid.gradient,
             solid.hourglass,
             solid.clamp,
+            basin.map_or("open".to_string(), |x| x.to_string()),
             run.stopped.as_deref().unwrap_or("").replace('"', "'"),
             run.particles.0,
             run.particles.1,

@@ -27,8 +27,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let gap = -worst(|s| -s.gaps.min());
     let (fw, fb, bw) = (
         -worst(|s| -s.gaps.fluid_wall),
-        -worst(|s| -s.gaps.fluid_box),
-        -worst(|s| -s.gaps.box_wall),
+        -worst(|s| -s.gaps.fluid_solid),
+        -worst(|s| -s.gaps.solid_wall),
     );
     println!(
         "A = {amplitude} m, {n_depth} over the depth ({:?} particles), {periods} periods \
@@ -53,8 +53,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 "{:.6},{:.4},{:.4},{:.4},{:.5},{:.4},{:.4},{:.5}",
                 s.t,
                 s.gaps.fluid_wall,
-                s.gaps.fluid_box,
-                s.gaps.box_wall,
+                s.gaps.fluid_solid,
+                s.gaps.solid_wall,
                 s.crest,
                 s.max_speed,
                 s.box_speed,

@@ -110,21 +110,23 @@ pub struct FloatingBoxRun {
     pub wall_seconds: f64,
 }
 
-/// The closest approaches of a [`BoxSample`], each over the spacing and capped at 1.
+/// The closest approaches of a [`BoxSample`] or a [`GateSample`], each over the spacing and
+/// capped at 1. The stability criterion of the coupled cases: no fluid particle closer than
+/// ½ Δx to a solid particle.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Gaps {
     /// A fluid particle to a wall particle.
     pub fluid_wall: f64,
-    /// A fluid particle to a box particle.
-    pub fluid_box: f64,
-    /// A box particle to a wall particle.
-    pub box_wall: f64,
+    /// A fluid particle to a particle of the structure (the box, the gate).
+    pub fluid_solid: f64,
+    /// A particle of the structure to a wall particle.
+    pub solid_wall: f64,
 }
 
 impl Gaps {
     /// The smallest of the three.
     pub fn min(&self) -> f64 {
-        self.fluid_wall.min(self.fluid_box).min(self.box_wall)
+        self.fluid_wall.min(self.fluid_solid).min(self.solid_wall)
     }
 }
 
@@ -134,10 +136,53 @@ struct Recorder {
     half_width: f64,
     weight: f64,
     samples: Vec<BoxSample>,
-    /// Cells of one spacing over the solid particles, and their fluid and box neighbours
-    /// ([`closest_approach`]).
+    gaps: GapProbe,
+}
+
+/// Measures the [`Gaps`] of a simulation with one structure: cells of one spacing over the
+/// solid particles and their fluid and structure neighbours ([`closest_approach`]).
+struct GapProbe {
+    dx: f64,
     grid: CellGrid<2>,
     near: NeighbourList,
+}
+
+impl GapProbe {
+    fn new(dx: f64) -> Result<Self> {
+        Ok(Self {
+            dx,
+            grid: CellGrid::new(dx, Periodicity::none()).map_err(|_| {
+                crate::Error::InvalidParameter {
+                    name: "dx",
+                    value: dx,
+                    rule: "the particle spacing must be positive and finite",
+                }
+            })?,
+            near: NeighbourList::new(),
+        })
+    }
+
+    /// The closest approaches between the fluid, the walls and structure 0.
+    fn measure<K: Kernel<2>>(
+        &mut self,
+        sim: &Simulation<K, 2>,
+    ) -> std::result::Result<Gaps, String> {
+        let fluid = &sim.fluid().particles.position;
+        let solid = sim.structure(0).ok_or("no structure")?.positions();
+        let walls: Vec<Vector<2>> = sim
+            .walls()
+            .iter()
+            .flat_map(|w| w.particles.position.iter().copied())
+            .collect();
+        let mut gap = |sources: &[Vector<2>], targets: &[Vector<2>]| {
+            closest_approach(&mut self.grid, &mut self.near, sources, targets, self.dx)
+        };
+        Ok(Gaps {
+            fluid_wall: gap(&walls, fluid)?,
+            fluid_solid: gap(solid, fluid)?,
+            solid_wall: gap(&walls, solid)?,
+        })
+    }
 }
 
 /// The smallest distance over `dx` (capped at 1) from a particle of `targets` to one of
@@ -200,19 +245,7 @@ impl<K: Kernel<2>> Observer<K, 2> for Recorder {
             .map(|f| f.norm())
             .sum();
         let residual = (report.force_on_structures + report.force_on_fluid).norm();
-        let walls: Vec<Vector<2>> = sim
-            .walls()
-            .iter()
-            .flat_map(|w| w.particles.position.iter().copied())
-            .collect();
-        let mut gap = |sources: &[Vector<2>], targets: &[Vector<2>]| {
-            closest_approach(&mut self.grid, &mut self.near, sources, targets, self.dx)
-        };
-        let gaps = Gaps {
-            fluid_wall: gap(&walls, x)?,
-            fluid_box: gap(body.positions(), x)?,
-            box_wall: gap(&walls, body.positions())?,
-        };
+        let gaps = self.gaps.measure(sim)?;
         self.samples.push(BoxSample {
             t: report.time,
             draft: level - bottom,
@@ -404,8 +437,7 @@ pub fn floating_box(case: &FloatingBox) -> Result<FloatingBoxRun> {
         half_width: 0.5 * bw,
         weight,
         samples: Vec::new(),
-        grid: CellGrid::new(dx, Periodicity::none()).map_err(|_| bad("n_depth", dx))?,
-        near: NeighbourList::new(),
+        gaps: GapProbe::new(dx)?,
     };
     sim.run(case.t_end, &mut [&mut rec])?;
     Ok(FloatingBoxRun {
@@ -1163,6 +1195,11 @@ pub struct ElasticGate {
     /// The gate's numerical parameters (reference gradient, hourglass control, clamp
     /// model, damping); the case sets their gravity (`−9.81` m/s² vertically).
     pub solid: ElasticParams<2>,
+    /// Closes the floor with a wall at this `x` (m, beyond the gate's `0.105` m) so that the
+    /// released water stays in a basin and sloshes back onto the gate, for runs long after
+    /// the gate has opened; `None`: the experiment's open floor, ending at `x = 0.5` m, off
+    /// which the water falls.
+    pub basin: Option<f64>,
 }
 
 /// One sample of an [`ElasticGate`] run: the displacement of the gate's free end (mean of
@@ -1177,6 +1214,8 @@ pub struct GateSample {
     pub dy: f64,
     /// Coupling iterations of the step ([`StepReport::coupling_iterations`]).
     pub iterations: usize,
+    /// Closest approaches between the water, the walls and the gate.
+    pub gaps: Gaps,
 }
 
 /// Result of [`elastic_gate`].
@@ -1196,6 +1235,7 @@ struct GateRecorder {
     tip: Vec<usize>,
     reference: Vector<2>,
     samples: Vec<GateSample>,
+    gaps: GapProbe,
 }
 
 impl<K: Kernel<2>> Observer<K, 2> for GateRecorder {
@@ -1213,13 +1253,15 @@ impl<K: Kernel<2>> Observer<K, 2> for GateRecorder {
             dx: d[0],
             dy: d[1],
             iterations: report.coupling_iterations,
+            gaps: self.gaps.measure(sim)?,
         });
         Ok(())
     }
 }
 
 /// Runs the elastic gate: the water on `[0, 0.1] × [0, 0.14]`, a wall at its left and a floor
-/// from `x = −3Δx` to `0.5 m` (three layers), the gate at `x ∈ [0.1, 0.105]` from the floor up
+/// from `x = −3Δx` to `0.5 m` (three layers; with [`ElasticGate::basin`], to a wall of three
+/// layers at the basin's end), the gate at `x ∈ [0.1, 0.105]` from the floor up
 /// to `0.079 m` and clamped above that over three spacings, a wall above the clamp; the gate
 /// Saint-Venant–Kirchhoff with the case's [`ElasticParams`]
 /// and gravity; the water of [`water_tank`]. A step error ends the run early: the samples so
@@ -1250,11 +1292,21 @@ pub fn elastic_gate(case: &ElasticGate) -> Result<ElasticGateRun> {
         .copied()
         .filter(|p| p[0] < 0.0)
         .collect();
+    let floor_end = match case.basin {
+        Some(end) if end.is_finite() && end > width + gate_t + dx => end,
+        Some(end) => return Err(bad("basin", end)),
+        None => 0.5,
+    };
+    let wall_end = floor_end + if case.basin.is_some() { t } else { 0.0 };
     let mut walls = lattice::fill_region(
         Vector::<2>::new(-t, -t),
-        Vector::<2>::new(0.5, height + 4.0 * dx),
+        Vector::<2>::new(wall_end, height + 4.0 * dx),
         dx,
-        |p| p[1] < 0.0 || (p[0] > width && p[0] < width + gate_t && p[1] > clamp_top),
+        |p| {
+            p[1] < 0.0
+                || p[0] > floor_end
+                || (p[0] > width && p[0] < width + gate_t && p[1] > clamp_top)
+        },
     )
     .map_err(|_| bad("n_thick", dx))?;
     walls.extend(left);
@@ -1301,6 +1353,7 @@ pub fn elastic_gate(case: &ElasticGate) -> Result<ElasticGateRun> {
         tip,
         reference: tip_reference,
         samples: Vec::new(),
+        gaps: GapProbe::new(dx)?,
     };
     let stopped = sim
         .run(case.t_end, &mut [&mut rec])

@@ -58,8 +58,8 @@ fn a_resonantly_sloshing_tank_with_a_floating_plate_stays_stable_for_ten_periods
     };
     let (fluid_wall, fluid_plate, plate_wall) = (
         closest(|g| g.fluid_wall),
-        closest(|g| g.fluid_box),
-        closest(|g| g.box_wall),
+        closest(|g| g.fluid_solid),
+        closest(|g| g.solid_wall),
     );
     let (crest, speed, plate_speed, newton) = (
         worst(|s| s.crest),
