@@ -4,8 +4,10 @@
 //! the same tank.
 //!
 //! ```text
-//! cargo run --release --example floating_box -- [DENSITY_RATIO=0.5] [N_DEPTH=20] [T_END=3] [RELAXATION=1] [OUT_DIR] [ITERATIONS=1] [FREE=1]
+//! cargo run --release --example floating_box -- [DENSITY_RATIO=0.5] [N_DEPTH=20] [T_END=3] [RELAXATION=1] [OUT_DIR] [ITERATIONS=1] [FREE=1] [RELEASE=0]
 //! ```
+//! `RELEASE`: whole spacings by which the box starts above its lattice-rounded draft (a
+//! larger first excursion; the water fills the lattice under it).
 //! Measured (release, `InterfacePressure::Renormalised`, issue 6): the box oscillates about
 //! its equilibrium at a heave period of 0.654 s at 20 particles over the depth and 0.645 s at
 //! 40 (ratio 0.5; 0.712 s at 0.917), 8.0% and 9.3% (13.9%) under linear potential flow in the
@@ -37,7 +39,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let (width, depth, size) = (0.6, 0.2, (0.2, 0.1));
     let dx = depth / n_depth as f64;
     // Released on the lattice with its draft rounded to whole spacings.
-    let initial_draft = (ratio * size.1 / dx).round() * dx;
+    let release: u32 = common::arg(7, "RELEASE", 0)?;
+    let initial_draft = ((ratio * size.1 / dx).round() - f64::from(release)) * dx;
     let case = FloatingBox {
         tank_width: width,
         depth,
