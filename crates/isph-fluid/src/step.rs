@@ -79,6 +79,12 @@ struct BoundaryLists<const D: usize> {
     within: NeighbourList,
     /// Unit normal of each boundary particle, pointing out of the boundary.
     normal: Vec<Vector<D>>,
+    /// The positions `grid` was built for: a boundary that has not moved (a fixed wall) is
+    /// not binned again.
+    binned_at: Vec<Vector<D>>,
+    /// The positions and volumes `normal` was computed for (cleared when `grid` is rebuilt):
+    /// a boundary that has not moved keeps its normals.
+    normal_at: (Vec<Vector<D>>, Vec<f64>),
 }
 
 /// The incompressible SPH solver: parameters, kernel, pressure solver and the buffers of one
@@ -247,6 +253,8 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
             wall_to_fluid: NeighbourList::new(),
             within: NeighbourList::new(),
             normal: Vec::new(),
+            binned_at: Vec::new(),
+            normal_at: (Vec::new(), Vec::new()),
         });
         self.volume.clear();
         self.volume
@@ -434,10 +442,14 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
     }
 
     /// Bins every boundary's particles (once per step: boundaries are at their end-of-step
-    /// positions for the whole step).
+    /// positions for the whole step), unless they are where they were binned last.
     fn bin_boundaries(&mut self, boundaries: &[Boundary<'_, D>]) -> Result<()> {
         for (b, w) in boundaries.iter().zip(self.walls.iter_mut()) {
-            w.grid.build(&b.particles.position)?;
+            if w.binned_at != b.particles.position {
+                w.grid.build(&b.particles.position)?;
+                w.binned_at.clone_from(&b.particles.position);
+                w.normal_at.0.clear();
+            }
         }
         Ok(())
     }
@@ -822,7 +834,15 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
         let periodicity = self.periodicity;
         for (b, w) in boundaries.iter().zip(self.walls.iter_mut()) {
             let p = b.particles;
-            // Normals n_w = -Σ V ∇W over the boundary's own particles, at its current position.
+            // Normals n_w = -Σ V ∇W over the boundary's own particles, at its current position;
+            // kept while the boundary has neither moved nor been binned again.
+            let (at, volumes) = &w.normal_at;
+            if *at == p.position
+                && volumes.len() == p.len()
+                && volumes.iter().enumerate().all(|(j, &v)| v == p.volume(j))
+            {
+                continue;
+            }
             w.grid.neighbours_within(&mut w.within);
             w.normal.clear();
             w.normal.resize(p.len(), Vector::zeros());
@@ -834,6 +854,9 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
                 let len = n.norm();
                 *n = if len > 0.0 { *n / len } else { Vector::zeros() };
             }
+            w.normal_at.0.clone_from(&p.position);
+            w.normal_at.1.clear();
+            w.normal_at.1.extend((0..p.len()).map(|j| p.volume(j)));
         }
         let walls = &self.walls;
         // The nearest boundary particle (boundary, particle, displacement from it) of a fluid
