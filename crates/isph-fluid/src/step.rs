@@ -855,8 +855,7 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
                 *n = if len > 0.0 { *n / len } else { Vector::zeros() };
             }
             w.normal_at.0.clone_from(&p.position);
-            w.normal_at.1.clear();
-            w.normal_at.1.extend((0..p.len()).map(|j| p.volume(j)));
+            p.volumes_into(&mut w.normal_at.1);
         }
         let walls = &self.walls;
         // The nearest boundary particle (boundary, particle, displacement from it) of a fluid
