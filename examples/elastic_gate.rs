@@ -10,7 +10,8 @@
 //! `GRADIENT`, `ALPHA` and `CLAMP` are the gate's reference gradient, hourglass coefficient
 //! and clamp model as in the `hydrostatic_plate` example; `BASIN` the `x` (m) of a wall that
 //! closes the floor for long runs (`open`: the experiment's floor, ending at 0.5 m).
-//! Writes `tip.csv` (t, horizontal and vertical tip displacement, closest approaches) and
+//! Writes `tip.csv` (t, horizontal and vertical tip displacement, closest approaches; a row
+//! per step, written as the run goes so that a stopped run keeps what it reached) and
 //! `summary.csv` (peaks, the closest approaches over the run, how far the run got, the error
 //! that stopped it if any, cost).
 //!
@@ -21,12 +22,14 @@
 //! experiment's and the other SPH code's peaks as levels.
 
 mod common;
+#[path = "common/csv_stream.rs"]
+mod csv_stream;
 #[path = "common/plot.rs"]
 mod plot;
 #[path = "common/solid.rs"]
 mod solid;
 
-use floe::coupling::cases::{ElasticGate, elastic_gate};
+use floe::coupling::cases::{ElasticGate, GateSample, elastic_gate_with};
 use std::path::Path;
 
 /// The experiment's peak tip displacements read from Antoci et al.'s plots (mm; the vertical
@@ -111,7 +114,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 .map_err(|e| format!("BASIN = '{x}': {e} (give metres or open)"))?,
         ),
     };
-    let run = elastic_gate(&ElasticGate {
+    let mut tip_csv = csv_stream::CsvStream::create(
+        &out.join("tip.csv"),
+        "t,dx,dy,coupling_iterations,fluid_gate_gap,fluid_wall_gap,gate_wall_gap",
+    )?;
+    let mut write_tip = |s: &GateSample| {
+        tip_csv.row(&format!(
+            "{:.6},{:.6e},{:.6e},{},{:.4},{:.4},{:.4}",
+            s.t, s.dx, s.dy, s.iterations, s.gaps.fluid_solid, s.gaps.fluid_wall, s.gaps.solid_wall
+        ))
+    };
+    let case = ElasticGate {
         n_thick,
         youngs_modulus,
         poisson_ratio,
@@ -120,10 +133,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         coupling_iterations,
         solid,
         basin,
-    })?;
-    let peak = |f: fn(&floe::coupling::cases::GateSample) -> f64| {
-        run.samples.iter().map(f).fold(0.0, f64::max)
     };
+    let run = elastic_gate_with(&case, &mut write_tip)?;
+    let peak = |f: fn(&GateSample) -> f64| run.samples.iter().map(f).fold(0.0, f64::max);
     let (px, py) = (peak(|s| s.dx), peak(|s| s.dy));
     let reached = run.samples.last().map_or(0.0, |s| s.t);
     let iterations = run.samples.iter().map(|s| s.iterations).sum::<usize>() as f64
@@ -149,22 +161,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .as_deref()
             .map_or(String::new(), |e| format!("; stopped: {e}"))
     );
-    common::write_csv(
-        &out.join("tip.csv"),
-        "t,dx,dy,coupling_iterations,fluid_gate_gap,fluid_wall_gap,gate_wall_gap",
-        run.samples.iter().map(|s| {
-            format!(
-                "{:.6},{:.6e},{:.6e},{},{:.4},{:.4},{:.4}",
-                s.t,
-                s.dx,
-                s.dy,
-                s.iterations,
-                s.gaps.fluid_solid,
-                s.gaps.fluid_wall,
-                s.gaps.solid_wall
-            )
-        }),
-    )?;
     common::write_csv(
         &out.join("summary.csv"),
         "n_thick,E,nu,relaxation,gradient,alpha,clamp,basin,t_end,reached_t,peak_dx,peak_dy,closest_fluid_gate,closest_fluid_wall,stopped,fluid_particles,gate_particles,wall_s",

@@ -1231,14 +1231,15 @@ pub struct ElasticGateRun {
     pub wall_seconds: f64,
 }
 
-struct GateRecorder {
+struct GateRecorder<'a> {
     tip: Vec<usize>,
     reference: Vector<2>,
     samples: Vec<GateSample>,
     gaps: GapProbe,
+    on_sample: &'a mut dyn FnMut(&GateSample) -> std::result::Result<(), String>,
 }
 
-impl<K: Kernel<2>> Observer<K, 2> for GateRecorder {
+impl<K: Kernel<2>> Observer<K, 2> for GateRecorder<'_> {
     fn observe(
         &mut self,
         sim: &Simulation<K, 2>,
@@ -1248,13 +1249,15 @@ impl<K: Kernel<2>> Observer<K, 2> for GateRecorder {
         let tip =
             self.tip.iter().fold(Vector::<2>::zeros(), |s, &i| s + x[i]) / self.tip.len() as f64;
         let d = tip - self.reference;
-        self.samples.push(GateSample {
+        let sample = GateSample {
             t: report.time,
             dx: d[0],
             dy: d[1],
             iterations: report.coupling_iterations,
             gaps: self.gaps.measure(sim)?,
-        });
+        };
+        (self.on_sample)(&sample)?;
+        self.samples.push(sample);
         Ok(())
     }
 }
@@ -1270,6 +1273,20 @@ impl<K: Kernel<2>> Observer<K, 2> for GateRecorder {
 /// # Errors
 /// Scene construction errors.
 pub fn elastic_gate(case: &ElasticGate) -> Result<ElasticGateRun> {
+    elastic_gate_with(case, &mut |_| Ok(()))
+}
+
+/// [`elastic_gate`], handing each sample to `on_sample` as soon as it is taken (for output
+/// written as the run goes, so that nothing is lost if a long run is stopped). An error from
+/// `on_sample` ends the run like a step error: it is returned in
+/// [`ElasticGateRun::stopped`].
+///
+/// # Errors
+/// Scene construction errors.
+pub fn elastic_gate_with(
+    case: &ElasticGate,
+    on_sample: &mut dyn FnMut(&GateSample) -> std::result::Result<(), String>,
+) -> Result<ElasticGateRun> {
     let start = std::time::Instant::now();
     let (width, height, gate_l, gate_t) = (0.1, 0.14, 0.079, 0.005);
     let bad = |name: &'static str, value: f64| crate::Error::InvalidParameter {
@@ -1354,6 +1371,7 @@ pub fn elastic_gate(case: &ElasticGate) -> Result<ElasticGateRun> {
         reference: tip_reference,
         samples: Vec::new(),
         gaps: GapProbe::new(dx)?,
+        on_sample,
     };
     let stopped = sim
         .run(case.t_end, &mut [&mut rec])
