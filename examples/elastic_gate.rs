@@ -11,9 +11,12 @@
 //! and clamp model as in the `hydrostatic_plate` example; `BASIN` the `x` (m) of a wall that
 //! closes the floor for long runs (`open`: the experiment's floor, ending at 0.5 m).
 //! Writes `tip.csv` (t, horizontal and vertical tip displacement, closest approaches; a row
-//! per step, written as the run goes so that a stopped run keeps what it reached) and
-//! `summary.csv` (peaks, the closest approaches over the run, how far the run got, the error
-//! that stopped it if any, cost).
+//! per step, written as the run goes so that a stopped run keeps what it reached),
+//! `checkpoint.bin` (the whole state, every five minutes of wall time and at the end) and
+//! `summary.csv` (peaks and closest approaches over the whole `tip.csv`, how far the run got,
+//! the error that stopped it if any, cost). Run again with the same arguments into the same
+//! `OUT_DIR`, it continues from the checkpoint bit for bit (a larger `T_END` extends a run);
+//! a checkpoint of other arguments is refused.
 //!
 //! ```text
 //! cargo run --release --example elastic_gate -- --plot PNG LABEL=RUN_DIR [LABEL=RUN_DIR ...]
@@ -29,8 +32,96 @@ mod plot;
 #[path = "common/solid.rs"]
 mod solid;
 
+use floe::coupling::Simulation;
 use floe::coupling::cases::{ElasticGate, GateSample, elastic_gate_with};
+use floe::kernel::CubicSpline;
+use floe::scenario::Checkpoint;
+use floe::scenario::checkpoint::fnv1a;
+use floe::scenario::probes::RecorderState;
 use std::path::Path;
+
+/// The columns of `tip.csv`.
+const TIP_HEADER: &str = "t,dx,dy,coupling_iterations,fluid_gate_gap,fluid_wall_gap,gate_wall_gap";
+
+/// Wall time between checkpoints (s).
+const CHECKPOINT_EVERY: f64 = 300.0;
+
+/// The rows of a `tip.csv` as numbers, one array per row in [`TIP_HEADER`]'s order.
+fn read_tip(path: &Path) -> Result<Vec<[f64; 7]>, String> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    text.lines()
+        .skip(1)
+        .map(|line| {
+            let v: Vec<f64> = line
+                .split(',')
+                .map(str::parse)
+                .collect::<Result<_, _>>()
+                .map_err(|e| format!("{}: '{line}': {e}", path.display()))?;
+            v.try_into()
+                .map_err(|_| format!("{}: '{line}': seven numbers expected", path.display()))
+        })
+        .collect()
+}
+
+/// The checkpoint identity of a case: its parameters but for the end time.
+fn case_hash(case: &ElasticGate) -> u64 {
+    fnv1a(
+        format!(
+            "{:?}",
+            ElasticGate {
+                t_end: 0.0,
+                ..*case
+            }
+        )
+        .as_bytes(),
+    )
+}
+
+/// The checkpoint of `sim` after `rows` rows of `tip.csv`.
+fn checkpoint(case: &ElasticGate, sim: &Simulation<CubicSpline<2>, 2>, rows: u64) -> Checkpoint {
+    Checkpoint {
+        scene: "elastic_gate".into(),
+        scene_hash: case_hash(case),
+        simulation: sim.state(),
+        recorder: RecorderState {
+            rows,
+            next_probe: f64::INFINITY,
+            next_snapshot: f64::INFINITY,
+            pvd: Vec::new(),
+            energy0: None,
+            melted: 0.0,
+        },
+        next_checkpoint: f64::INFINITY,
+    }
+}
+
+/// Writes `checkpoint` to `path` atomically (temporary file, then rename).
+fn save(path: &Path, checkpoint: &Checkpoint) -> Result<(), String> {
+    let tmp = path.with_extension("bin.tmp");
+    std::fs::write(&tmp, checkpoint.to_bytes())
+        .map_err(|e| format!("cannot write {}: {e}", tmp.display()))?;
+    std::fs::rename(&tmp, path).map_err(|e| format!("cannot rename to {}: {e}", path.display()))
+}
+
+/// The checkpoint in `path` if there is one, refused unless it is of `case`.
+fn load(path: &Path, case: &ElasticGate) -> Result<Option<Checkpoint>, String> {
+    let bytes = match std::fs::read(path) {
+        Ok(bytes) => bytes,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+        Err(e) => return Err(format!("cannot read {}: {e}", path.display())),
+    };
+    let saved = Checkpoint::from_bytes(&bytes, path).map_err(|e| e.to_string())?;
+    if saved.scene != "elastic_gate" || saved.scene_hash != case_hash(case) {
+        return Err(format!(
+            "{} is the checkpoint of another run (scene '{}', other arguments than T_END): \
+             remove it or choose another OUT_DIR",
+            path.display(),
+            saved.scene
+        ));
+    }
+    Ok(Some(saved))
+}
 
 /// The experiment's peak tip displacements read from Antoci et al.'s plots (mm; the vertical
 /// one the middle of its 12–15 mm) and another SPH code's at `E = 7.8 MPa`.
@@ -54,20 +145,8 @@ fn plot_runs(png: &str, runs: &[String]) -> Result<(), Box<dyn std::error::Error
         let (label, dir) = run
             .split_once('=')
             .ok_or_else(|| format!("'{run}': give LABEL=RUN_DIR"))?;
-        let path = Path::new(dir).join("tip.csv");
-        let text = std::fs::read_to_string(&path)
-            .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
         let mut columns = [Vec::new(), Vec::new()];
-        for line in text.lines().skip(1) {
-            let v: Vec<f64> = line
-                .split(',')
-                .take(3)
-                .map(str::parse)
-                .collect::<Result<_, _>>()
-                .map_err(|e| format!("{}: '{line}': {e}", path.display()))?;
-            let [t, dx, dy] = v[..] else {
-                return Err(format!("{}: '{line}': three numbers expected", path.display()).into());
-            };
+        for [t, dx, dy, ..] in read_tip(&Path::new(dir).join("tip.csv"))? {
             t_end = t_end.max(t);
             columns[0].push((t, 1e3 * dx));
             columns[1].push((t, 1e3 * dy));
@@ -114,16 +193,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 .map_err(|e| format!("BASIN = '{x}': {e} (give metres or open)"))?,
         ),
     };
-    let mut tip_csv = csv_stream::CsvStream::create(
-        &out.join("tip.csv"),
-        "t,dx,dy,coupling_iterations,fluid_gate_gap,fluid_wall_gap,gate_wall_gap",
-    )?;
-    let mut write_tip = |s: &GateSample| {
-        tip_csv.row(&format!(
-            "{:.6},{:.6e},{:.6e},{},{:.4},{:.4},{:.4}",
-            s.t, s.dx, s.dy, s.iterations, s.gaps.fluid_solid, s.gaps.fluid_wall, s.gaps.solid_wall
-        ))
-    };
     let case = ElasticGate {
         n_thick,
         youngs_modulus,
@@ -134,22 +203,47 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         solid,
         basin,
     };
-    let run = elastic_gate_with(&case, &mut write_tip)?;
-    let peak = |f: fn(&GateSample) -> f64| run.samples.iter().map(f).fold(0.0, f64::max);
-    let (px, py) = (peak(|s| s.dx), peak(|s| s.dy));
-    let reached = run.samples.last().map_or(0.0, |s| s.t);
-    let iterations = run.samples.iter().map(|s| s.iterations).sum::<usize>() as f64
-        / run.samples.len().max(1) as f64;
-    let max_iterations = run.samples.iter().map(|s| s.iterations).max().unwrap_or(0);
-    let closest = |f: fn(&floe::coupling::cases::Gaps) -> f64| {
-        run.samples.iter().map(|s| f(&s.gaps)).fold(1.0, f64::min)
+    let (tip_path, checkpoint_path) = (out.join("tip.csv"), out.join("checkpoint.bin"));
+    let resumed = load(&checkpoint_path, &case)?;
+    let mut rows = resumed.as_ref().map_or(0, |c| c.recorder.rows);
+    let mut tip_csv = if resumed.is_some() {
+        csv_stream::CsvStream::resume(&tip_path, TIP_HEADER, rows)?
+    } else {
+        csv_stream::CsvStream::create(&tip_path, TIP_HEADER)?
     };
-    let (fluid_gate, fluid_wall) = (closest(|g| g.fluid_solid), closest(|g| g.fluid_wall));
+    let resumed_from = resumed.as_ref().map_or(0.0, |c| c.simulation.time);
+    if resumed.is_some() {
+        println!("continuing from the checkpoint at t = {resumed_from:.5} s ({rows} rows)");
+    }
+    let mut last_save = std::time::Instant::now();
+    let mut on_step = |sim: &Simulation<CubicSpline<2>, 2>, s: &GateSample| {
+        tip_csv.row(&format!(
+            "{:.6},{:.6e},{:.6e},{},{:.4},{:.4},{:.4}",
+            s.t, s.dx, s.dy, s.iterations, s.gaps.fluid_solid, s.gaps.fluid_wall, s.gaps.solid_wall
+        ))?;
+        rows += 1;
+        let done = s.t >= t_end * (1.0 - 1e-12);
+        if done || last_save.elapsed().as_secs_f64() >= CHECKPOINT_EVERY {
+            save(&checkpoint_path, &checkpoint(&case, sim, rows))?;
+            last_save = std::time::Instant::now();
+        }
+        Ok(())
+    };
+    let run = elastic_gate_with(&case, resumed.as_ref().map(|c| &c.simulation), &mut on_step)?;
+    // The whole run's figures, from its whole record.
+    let tip = read_tip(&tip_path)?;
+    let fold =
+        |k: usize, start: f64, f: fn(f64, f64) -> f64| tip.iter().map(|r| r[k]).fold(start, f);
+    let (px, py) = (fold(1, 0.0, f64::max), fold(2, 0.0, f64::max));
+    let reached = tip.last().map_or(0.0, |r| r[0]);
+    let iterations = fold(3, 0.0, |a, b| a + b) / tip.len().max(1) as f64;
+    let max_iterations = fold(3, 0.0, f64::max);
+    let (fluid_gate, fluid_wall) = (fold(4, 1.0, f64::min), fold(5, 1.0, f64::min));
     println!(
         "{n_thick} across, E = {youngs_modulus:.3e} Pa, ν = {poisson_ratio}, ω = {relaxation}, \
          {:?} gradient, α = {}, {:?} clamp ({:?} particles): reached t = {reached:.4} s; \
          peak tip displacement {:.1} mm horizontal, {:.1} mm vertical; coupling iterations {iterations:.1} per step (most \
-         {max_iterations}); closest water to gate {fluid_gate:.3} Δx, to walls {fluid_wall:.3} Δx; {:.1} s{}",
+         {max_iterations}); closest water to gate {fluid_gate:.3} Δx, to walls {fluid_wall:.3} Δx; {:.1} s from t = {resumed_from:.4} s{}",
         solid.gradient,
         solid.hourglass,
         solid.clamp,
@@ -163,9 +257,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     );
     common::write_csv(
         &out.join("summary.csv"),
-        "n_thick,E,nu,relaxation,gradient,alpha,clamp,basin,t_end,reached_t,peak_dx,peak_dy,closest_fluid_gate,closest_fluid_wall,stopped,fluid_particles,gate_particles,wall_s",
+        "n_thick,E,nu,relaxation,gradient,alpha,clamp,basin,t_end,reached_t,peak_dx,peak_dy,closest_fluid_gate,closest_fluid_wall,stopped,fluid_particles,gate_particles,resumed_from_t,wall_s",
         [format!(
-            "{n_thick},{youngs_modulus},{poisson_ratio},{relaxation},{:?},{},{:?},{},{t_end},{reached:.5},{px:.6e},{py:.6e},{fluid_gate:.4},{fluid_wall:.4},\"{}\",{},{},{:.2}",
+            "{n_thick},{youngs_modulus},{poisson_ratio},{relaxation},{:?},{},{:?},{},{t_end},{reached:.5},{px:.6e},{py:.6e},{fluid_gate:.4},{fluid_wall:.4},\"{}\",{},{},{resumed_from:.5},{:.2}",
             solid.gradient,
             solid.hourglass,
             solid.clamp,

@@ -24,6 +24,43 @@ impl CsvStream {
         Ok(stream)
     }
 
+    /// Opens `path`, written by an earlier run with `header`, to continue it after its first
+    /// `rows` rows (those a checkpoint saved); later rows, written after that checkpoint, are
+    /// dropped, so that the file continues exactly where the resumed run does.
+    pub fn resume(path: &Path, header: &str, rows: u64) -> Result<Self, String> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+        let mut lines = text.lines();
+        if lines.next() != Some(header) {
+            return Err(format!("{}: not the header '{header}'", path.display()));
+        }
+        let kept: Vec<&str> = lines.take(rows as usize).collect();
+        if kept.len() as u64 != rows {
+            return Err(format!(
+                "{}: {} rows, the checkpoint counts {rows}",
+                path.display(),
+                kept.len()
+            ));
+        }
+        let mut text = format!("{header}\n");
+        for row in kept {
+            text.push_str(row);
+            text.push('\n');
+        }
+        let tmp = path.with_extension("csv.tmp");
+        std::fs::write(&tmp, text).map_err(|e| format!("cannot write {}: {e}", tmp.display()))?;
+        std::fs::rename(&tmp, path)
+            .map_err(|e| format!("cannot rename to {}: {e}", path.display()))?;
+        let file = std::fs::OpenOptions::new()
+            .append(true)
+            .open(path)
+            .map_err(|e| format!("cannot open {}: {e}", path.display()))?;
+        Ok(Self {
+            file: std::io::LineWriter::new(file),
+            path: path.to_path_buf(),
+        })
+    }
+
     /// Appends one line (`row` without its newline).
     pub fn row(&mut self, row: &str) -> Result<(), String> {
         writeln!(self.file, "{row}")

@@ -3,7 +3,7 @@
 
 use crate::{
     CouplingIterations, InterfacePressure, Observer, Result, Simulation, SimulationBuilder,
-    StepReport,
+    SimulationState, StepReport,
 };
 use floe_elastic::{
     Constraint, ElasticBody, ElasticParams, HarmonicTranslation, Material, RigidBody,
@@ -1236,13 +1236,17 @@ struct GateRecorder<'a> {
     reference: Vector<2>,
     samples: Vec<GateSample>,
     gaps: GapProbe,
-    on_sample: &'a mut dyn FnMut(&GateSample) -> std::result::Result<(), String>,
+    on_sample: &'a mut GateCallback<'a>,
 }
 
-impl<K: Kernel<2>> Observer<K, 2> for GateRecorder<'_> {
+/// What [`elastic_gate_with`] hands each step's sample to, with the simulation after the step.
+pub type GateCallback<'a> =
+    dyn FnMut(&Simulation<CubicSpline<2>, 2>, &GateSample) -> std::result::Result<(), String> + 'a;
+
+impl Observer<CubicSpline<2>, 2> for GateRecorder<'_> {
     fn observe(
         &mut self,
-        sim: &Simulation<K, 2>,
+        sim: &Simulation<CubicSpline<2>, 2>,
         report: &StepReport<2>,
     ) -> std::result::Result<(), String> {
         let x = sim.structure(0).ok_or("no gate")?.positions();
@@ -1256,7 +1260,7 @@ impl<K: Kernel<2>> Observer<K, 2> for GateRecorder<'_> {
             iterations: report.coupling_iterations,
             gaps: self.gaps.measure(sim)?,
         };
-        (self.on_sample)(&sample)?;
+        (self.on_sample)(sim, &sample)?;
         self.samples.push(sample);
         Ok(())
     }
@@ -1273,19 +1277,23 @@ impl<K: Kernel<2>> Observer<K, 2> for GateRecorder<'_> {
 /// # Errors
 /// Scene construction errors.
 pub fn elastic_gate(case: &ElasticGate) -> Result<ElasticGateRun> {
-    elastic_gate_with(case, &mut |_| Ok(()))
+    elastic_gate_with(case, None, &mut |_, _| Ok(()))
 }
 
-/// [`elastic_gate`], handing each sample to `on_sample` as soon as it is taken (for output
-/// written as the run goes, so that nothing is lost if a long run is stopped). An error from
-/// `on_sample` ends the run like a step error: it is returned in
-/// [`ElasticGateRun::stopped`].
+/// [`elastic_gate`], continued from `resume` (a [`Simulation::state`] taken from a run of the
+/// same case, whatever its `t_end`) if given, handing each step's sample and the simulation
+/// to `on_sample` as soon as the step is taken: for output written as the run goes and for
+/// checkpoints, so that nothing is lost if a long run is stopped. The samples returned are
+/// those of this call. An error from `on_sample` ends the run like a step error: it is
+/// returned in [`ElasticGateRun::stopped`].
 ///
 /// # Errors
-/// Scene construction errors.
-pub fn elastic_gate_with(
+/// Scene construction errors; [`Error::StateMismatch`](crate::Error::StateMismatch) if
+/// `resume` is not a state of this scene.
+pub fn elastic_gate_with<'a>(
     case: &ElasticGate,
-    on_sample: &mut dyn FnMut(&GateSample) -> std::result::Result<(), String>,
+    resume: Option<&SimulationState<2>>,
+    on_sample: &'a mut GateCallback<'a>,
 ) -> Result<ElasticGateRun> {
     let start = std::time::Instant::now();
     let (width, height, gate_l, gate_t) = (0.1, 0.14, 0.079, 0.005);
@@ -1366,6 +1374,9 @@ pub fn elastic_gate_with(
             ..CouplingIterations::default()
         })
         .build()?;
+    if let Some(state) = resume {
+        sim.restore(state)?;
+    }
     let mut rec = GateRecorder {
         tip,
         reference: tip_reference,
