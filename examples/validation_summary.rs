@@ -366,9 +366,38 @@ fn fluid(dir: &Path) -> Result<Vec<Run>, Error> {
     records.iter().map(|r| run_of(r, &columns)).collect()
 }
 
+/// The lines of a study that mixes errors against a reference with bounds a run must keep
+/// (energy ratios, distances, conservation residuals): those whose measure `is_error`
+/// accepts; the others are listed in `skipped`.
+fn errors_of(
+    dir: &Path,
+    columns: &Columns,
+    is_error: fn(&str) -> bool,
+    skipped: &mut Vec<String>,
+) -> Result<Vec<Run>, Error> {
+    let mut runs = Vec::new();
+    for r in read_csv(dir, columns.file)? {
+        let measure = r.text("measure")?;
+        if !is_error(measure) {
+            let variant = columns.variant.map_or(Ok(""), |c| r.text(c))?;
+            let line = format!(
+                "{}, {}, {variant}: {measure}",
+                columns.file,
+                r.text("case")?
+            );
+            // The same bound at several resolutions is listed once.
+            if !skipped.contains(&line) {
+                skipped.push(line);
+            }
+            continue;
+        }
+        runs.push(run_of(&r, columns)?);
+    }
+    Ok(runs)
+}
+
 /// The solid study (`elastic.csv`): the lines whose measure is an error or a difference
-/// against a reference; the others (energy ratios, distances, deflections) are bounds that
-/// a run must keep, listed in `skipped`.
+/// against a reference ([`errors_of`]).
 fn solids(dir: &Path, skipped: &mut Vec<String>) -> Result<Vec<Run>, Error> {
     let columns = Columns {
         file: "elastic.csv",
@@ -377,22 +406,26 @@ fn solids(dir: &Path, skipped: &mut Vec<String>) -> Result<Vec<Run>, Error> {
         particles: "particles",
         h_over_dx: None,
     };
-    let mut runs = Vec::new();
-    for r in read_csv(dir, columns.file)? {
-        let measure = r.text("measure")?;
-        if !(measure.contains("error") || measure.contains("difference")) {
-            skipped.push(format!(
-                "elastic.csv, {}, {}: {measure}",
-                r.text("case")?,
-                r.text("setting")?
-            ));
-            continue;
-        }
-        let mut run = run_of(&r, &columns)?;
-        run.caveat = measure.starts_with("sag").then_some(SHEAR);
-        runs.push(run);
+    let is_error = |m: &str| m.contains("error") || m.contains("difference");
+    let mut runs = errors_of(dir, &columns, is_error, skipped)?;
+    for run in &mut runs {
+        run.caveat = run.measure.starts_with("sag").then_some(SHEAR);
     }
     Ok(runs)
+}
+
+/// The coupling study (`coupling.csv`): the lines that compare a value with a reference
+/// (their measure says "vs"); the Newton residuals, closest approaches and conservation
+/// residuals are bounds ([`errors_of`]).
+fn coupling(dir: &Path, skipped: &mut Vec<String>) -> Result<Vec<Run>, Error> {
+    let columns = Columns {
+        file: "coupling.csv",
+        variant: Some("variant"),
+        error: "error",
+        particles: "particles",
+        h_over_dx: None,
+    };
+    errors_of(dir, &columns, |m| m.contains(" vs "), skipped)
 }
 
 /// The heat study (`heat.csv`): every line is an error against an analytic solution or a
@@ -915,6 +948,7 @@ fn plot_summary(path: &Path, cases: &[Case]) -> Result<(), Error> {
             true,
         ),
         ("solids (elastic.csv)", "elastic.csv", (true, ""), true),
+        ("coupling (coupling.csv)", "coupling.csv", (true, ""), true),
         (
             "heat: Gaussian diffusion (heat.csv)",
             "heat.csv",
@@ -1010,6 +1044,7 @@ fn run() -> Result<(), Error> {
     runs.extend(solids(&dir, &mut skipped)?);
     runs.extend(heat(&dir)?);
     runs.extend(waves(&dir)?);
+    runs.extend(coupling(&dir, &mut skipped)?);
     let cases = cases(runs);
     common::write_csv(
         &dir.join("summary.csv"),
