@@ -91,19 +91,18 @@ fn bound(
     resolution: &str,
     measure: &str,
     (value, limit): (f64, f64),
-    (particles, steps, wall_s): (usize, usize, f64),
+    cost: (usize, usize, f64),
 ) -> Row {
     Row {
-        case,
-        variant: variant.into(),
-        resolution: resolution.into(),
-        measure: measure.into(),
-        value,
-        reference: limit,
         error: value,
-        particles,
-        steps,
-        wall_s,
+        ..against(
+            case,
+            variant,
+            resolution,
+            measure.into(),
+            (value, limit),
+            cost,
+        )
     }
 }
 

@@ -96,22 +96,12 @@ fn checkpoint(case: &ElasticGate, sim: &Simulation<CubicSpline<2>, 2>, rows: u64
     }
 }
 
-/// Writes `checkpoint` to `path` atomically (temporary file, then rename).
-fn save(path: &Path, checkpoint: &Checkpoint) -> Result<(), String> {
-    let tmp = path.with_extension("bin.tmp");
-    std::fs::write(&tmp, checkpoint.to_bytes())
-        .map_err(|e| format!("cannot write {}: {e}", tmp.display()))?;
-    std::fs::rename(&tmp, path).map_err(|e| format!("cannot rename to {}: {e}", path.display()))
-}
-
 /// The checkpoint in `path` if there is one, refused unless it is of `case`.
 fn load(path: &Path, case: &ElasticGate) -> Result<Option<Checkpoint>, String> {
-    let bytes = match std::fs::read(path) {
-        Ok(bytes) => bytes,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
-        Err(e) => return Err(format!("cannot read {}: {e}", path.display())),
-    };
-    let saved = Checkpoint::from_bytes(&bytes, path).map_err(|e| e.to_string())?;
+    if !path.exists() {
+        return Ok(None);
+    }
+    let saved = Checkpoint::read(path).map_err(|e| e.to_string())?;
     if saved.scene != "elastic_gate" || saved.scene_hash != case_hash(case) {
         return Err(format!(
             "{} is the checkpoint of another run (scene '{}', other arguments than T_END): \
@@ -224,7 +214,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         rows += 1;
         let done = s.t >= t_end * (1.0 - 1e-12);
         if done || last_save.elapsed().as_secs_f64() >= CHECKPOINT_EVERY {
-            save(&checkpoint_path, &checkpoint(&case, sim, rows))?;
+            checkpoint(&case, sim, rows)
+                .write(&checkpoint_path)
+                .map_err(|e| e.to_string())?;
             last_save = std::time::Instant::now();
         }
         Ok(())

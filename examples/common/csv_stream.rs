@@ -42,15 +42,7 @@ impl CsvStream {
                 kept.len()
             ));
         }
-        let mut text = format!("{header}\n");
-        for row in kept {
-            text.push_str(row);
-            text.push('\n');
-        }
-        let tmp = path.with_extension("csv.tmp");
-        std::fs::write(&tmp, text).map_err(|e| format!("cannot write {}: {e}", tmp.display()))?;
-        std::fs::rename(&tmp, path)
-            .map_err(|e| format!("cannot rename to {}: {e}", path.display()))?;
+        crate::common::write_csv(path, header, kept.into_iter().map(str::to_string))?;
         let file = std::fs::OpenOptions::new()
             .append(true)
             .open(path)
