@@ -5,8 +5,10 @@
 //!   depth): draft against Archimedes; heave period of the first excursion and of the first
 //!   crossings against linear potential flow in the same tank (`cases::tank_heave`); the
 //!   worst step's Newton residual of the interface forces;
-//! - the same box released a spacing higher (20 over the depth, 6 s): the heave period while
-//!   the swing is large (t < 1.5 s) and once it has decayed (t ≥ 3 s);
+//! - the same box released 1 cm higher (6 s): with the divergence-free source at 20 over the
+//!   depth, the heave period while the swing is large (t < 1.5 s) and once it has decayed
+//!   (t ≥ 3 s); with the paper scene's source (`PpeSource::Blend(0.05)`) at 20 and 40 over
+//!   the depth, also the draft and the first five crossings;
 //! - hydrostatic plate (O'Connor & Rogers 2021): mid-span deflection over t ∈ [0.25, 0.5] s
 //!   against plate theory and against the same plate loaded dry, with the default solid
 //!   (linear gradient, clamped particles) at `PLATE` particles through the thickness, and
@@ -35,6 +37,7 @@ use floe::coupling::cases::{
     melting_block, sloshing_tank, tank_heave,
 };
 use floe::elastic::{ClampModel, ElasticParams, GradientOrder};
+use floe::isph::PpeSource;
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -108,7 +111,8 @@ fn bound(
 
 /// The floating box of the issue: 0.2 m × 0.1 m in a tank 0.6 m wide with 0.2 m of water,
 /// free, released `release` whole spacings above its lattice-rounded draft.
-fn box_case(ratio: f64, n_depth: usize, t_end: f64, release: u32) -> FloatingBox {
+/// `blend`: the density-invariant weight of the PPE source (0: divergence-free).
+fn box_case(ratio: f64, n_depth: usize, t_end: f64, release: u32, blend: f64) -> FloatingBox {
     let (depth, height) = (0.2, 0.1);
     let dx = depth / n_depth as f64;
     FloatingBox {
@@ -124,6 +128,11 @@ fn box_case(ratio: f64, n_depth: usize, t_end: f64, release: u32) -> FloatingBox
         coupling_iterations: 1,
         sway: None,
         lid: None,
+        source: if blend > 0.0 {
+            PpeSource::Blend(blend)
+        } else {
+            PpeSource::DivergenceFree
+        },
     }
 }
 
@@ -143,8 +152,14 @@ fn floating_boxes(rows: &mut Vec<Row>) -> Result<Vec<Curve>, String> {
     let mut curves = Vec::new();
     for ratio in [0.5, 0.917] {
         let variant = format!("ρ_s/ρ = {ratio}");
-        for (n_depth, t_end, release) in [(20, 3.0, 0), (40, 3.0, 0), (20, 6.0, 1)] {
-            let case = box_case(ratio, n_depth, t_end, release);
+        for (n_depth, t_end, release, blend) in [
+            (20, 3.0, 0, 0.0),
+            (40, 3.0, 0, 0.0),
+            (20, 6.0, 1, 0.0),
+            (20, 6.0, 1, 0.05),
+            (40, 6.0, 2, 0.05),
+        ] {
+            let case = box_case(ratio, n_depth, t_end, release, blend);
             let run = floating_box(&case).map_err(|e| e.to_string())?;
             let tank = tank_heave(&case).ok_or("no heave mode in the tank")?.period;
             let resolution = format!("{n_depth} over the depth");
@@ -158,11 +173,14 @@ fn floating_boxes(rows: &mut Vec<Row>) -> Result<Vec<Curve>, String> {
                 .iter()
                 .map(|s| s.newton_residual)
                 .fold(0.0, f64::max);
-            let variant = if release == 0 {
-                variant.clone()
-            } else {
-                format!("{variant}, released a spacing higher")
-            };
+            let mut variant = variant.clone();
+            if release > 0 {
+                let lift = f64::from(release) * case.depth / n_depth as f64;
+                variant += &format!(", released {:.0} mm higher", 1e3 * lift);
+            }
+            if blend > 0.0 {
+                variant += &format!(", PPE source {:.0}% density-invariant", 100.0 * blend);
+            }
             rows.push(bound(
                 CASE,
                 &variant,
@@ -171,16 +189,18 @@ fn floating_boxes(rows: &mut Vec<Row>) -> Result<Vec<Curve>, String> {
                 (newton, 0.0),
                 cost,
             ));
-            if release == 0 {
+            if release == 0 || blend > 0.0 {
                 let draft = mean_from(&run, 2.0 / 3.0 * t_end, |s| s.draft);
                 rows.push(against(
                     CASE,
                     &variant,
                     &resolution,
-                    "draft (t ≥ 2 s) vs Archimedes".into(),
+                    format!("draft (t ≥ {:.0} s) vs Archimedes", 2.0 / 3.0 * t_end),
                     (draft, run.archimedes),
                     cost,
                 ));
+            }
+            if release == 0 {
                 let lowest = run
                     .samples
                     .iter()
@@ -194,6 +214,8 @@ fn floating_boxes(rows: &mut Vec<Row>) -> Result<Vec<Curve>, String> {
                     (2.0 * lowest.t, tank),
                     cost,
                 ));
+            }
+            if release == 0 || blend > 0.0 {
                 let equilibrium = mean_from(&run, 2.0 / 3.0 * t_end, |s| s.centre);
                 if let Some(period) = heave_period(&run.samples, equilibrium) {
                     rows.push(against(
@@ -205,6 +227,8 @@ fn floating_boxes(rows: &mut Vec<Row>) -> Result<Vec<Curve>, String> {
                         cost,
                     ));
                 }
+            }
+            if release == 0 {
                 continue;
             }
             for (from, to, what) in [(0.0, 1.5, "t < 1.5 s"), (3.0, t_end, "t ≥ 3 s")] {
@@ -236,7 +260,10 @@ fn floating_boxes(rows: &mut Vec<Row>) -> Result<Vec<Curve>, String> {
             }
             let settled = mean_from(&run, 3.0, |s| s.centre);
             curves.push((
-                variant,
+                format!(
+                    "{ratio}, {n_depth}/depth{}",
+                    if blend > 0.0 { ", blend" } else { "" }
+                ),
                 run.samples
                     .iter()
                     .map(|s| (s.t, 1e3 * (s.centre - settled)))
@@ -459,7 +486,9 @@ fn melting(rows: &mut Vec<Row>) -> Result<(), String> {
 /// `coupling.png`: the released boxes' heave and the gate's tip over time.
 fn plot(path: &Path, boxes: Vec<Curve>, tip: &[(f64, f64, f64)]) -> Result<(), String> {
     let heave = plot::Panel {
-        title: "Floating box released a spacing higher: heave about its mean (t ≥ 3 s)".into(),
+        title: "Floating box released 1 cm higher (ρ_s/ρ, resolution, PPE source blended \
+                5% density-invariant): heave about its mean (t ≥ 3 s)"
+            .into(),
         x_label: "t (s)".into(),
         y_label: "centre of mass (mm)".into(),
         log_x: false,

@@ -4,20 +4,22 @@
 //! the same tank.
 //!
 //! ```text
-//! cargo run --release --example floating_box -- [DENSITY_RATIO=0.5] [N_DEPTH=20] [T_END=3] [RELAXATION=1] [OUT_DIR] [ITERATIONS=1] [FREE=1] [RELEASE=0]
+//! cargo run --release --example floating_box -- [DENSITY_RATIO=0.5] [N_DEPTH=20] [T_END=3] [RELAXATION=1] [OUT_DIR] [ITERATIONS=1] [FREE=1] [RELEASE=0] [BLEND=0]
 //! ```
 //! `RELEASE`: whole spacings by which the box starts above its lattice-rounded draft (a
-//! larger first excursion; the water fills the lattice under it).
-//! Measured (release, `InterfacePressure::Renormalised`, issue 6): the box oscillates about
-//! its equilibrium at a heave period of 0.654 s at 20 particles over the depth and 0.645 s at
-//! 40 (ratio 0.5; 0.712 s at 0.917), 8.0% and 9.3% (13.9%) under linear potential flow in the
-//! same tank, 0.711 s (0.827 s) (`tank_heave`; the high-frequency added-mass estimate, which
-//! leaves out the frequency and the tank, gives 0.794 s and 0.918 s), and the oscillation
-//! decays slowly in the closed tank (±1.4 mm over t ∈ [2, 3] s after ±5.7 mm in the first
-//! second). With the symmetric sum of eq. 13 (`InterfacePressure::Symmetric`) the box did not
-//! oscillate: after its first excursion it crept back over ~2 s without crossing the
-//! equilibrium, held by that sum's dependence on the water–box gap.
-//!
+//! larger first excursion; the water fills the lattice under it). `BLEND`: weight of the
+//! density-invariant part of the PPE source (`PpeSource::Blend`; 0: divergence-free, the
+//! paper's; the paper scene's flume uses 0.05).
+//! Measured (`InterfacePressure::Renormalised`, issue 6; the reference for the period is
+//! linear potential flow in the same closed tank, `tank_heave`: 0.711 s at ratio 0.5, 0.826 s
+//! at 0.917): with the divergence-free source the draft is within 1.5% of Archimedes from 20
+//! particles over the depth, but after a heavily damped first period the box moves at a
+//! period of the particle scale (five crossings −8.0% / −13.9% at 20 over the depth, −9.3% /
+//! −34% at 40, released on the lattice). With `BLEND = 0.05` (the paper scene's source) and
+//! the box released 1 cm higher (`RELEASE` 1, 2, 4 at 20, 40, 80 over the depth) it heaves
+//! at the tank's period: +3.9% / −1.1% at 20, +2.2% / +4.4% at 40, +3.6% at 80 (0.917), the
+//! draft 0.8–2.1% shallower than Archimedes; e.g. `-- 0.917 40 6 1 out/fb 1 1 2 0.05`
+//! (47 s).
 //! Writes `draft.csv` (t, draft, height of the box's bottom, vertical force over weight, box speed, Newton residual) and
 //! `summary.csv` (draft vs Archimedes, heave period vs the estimate, cost).
 
@@ -26,6 +28,7 @@ mod common;
 use floe::coupling::cases::{
     FloatingBox, floating_box, heave_period, heave_period_estimate, tank_heave,
 };
+use floe::isph::PpeSource;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let ratio: f64 = common::arg(0, "DENSITY_RATIO", 0.5)?;
@@ -40,6 +43,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let dx = depth / n_depth as f64;
     // Released on the lattice with its draft rounded to whole spacings.
     let release: u32 = common::arg(7, "RELEASE", 0)?;
+    let blend: f64 = common::arg(8, "BLEND", 0.0)?;
     let initial_draft = ((ratio * size.1 / dx).round() - f64::from(release)) * dx;
     let case = FloatingBox {
         tank_width: width,
@@ -54,6 +58,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         coupling_iterations,
         sway: None,
         lid: None,
+        source: if blend > 0.0 {
+            PpeSource::Blend(blend)
+        } else {
+            PpeSource::DivergenceFree
+        },
     };
     let run = floating_box(&case)?;
     let settled = |f: fn(&floe::coupling::cases::BoxSample) -> f64| {
@@ -106,9 +115,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     )?;
     common::write_csv(
         &out.join("summary.csv"),
-        "density_ratio,n_depth,relaxation,draft,archimedes,heave_period,first_excursion_x2,tank_period,estimate,fluid_particles,box_particles,steps,wall_s",
+        "density_ratio,n_depth,relaxation,blend,draft,archimedes,heave_period,first_excursion_x2,tank_period,estimate,fluid_particles,box_particles,steps,wall_s",
         [format!(
-            "{ratio},{n_depth},{relaxation},{draft:.6e},{:.6e},{},{:.5},{tank:.5},{estimate:.5},{},{},{},{:.2}",
+            "{ratio},{n_depth},{relaxation},{blend},{draft:.6e},{:.6e},{},{:.5},{tank:.5},{estimate:.5},{},{},{},{:.2}",
             run.archimedes,
             period.map_or(f64::NAN, |p| p),
             2.0 * lowest.1,

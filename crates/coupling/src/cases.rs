@@ -9,7 +9,7 @@ use floe_elastic::{
     Constraint, ElasticBody, ElasticParams, HarmonicTranslation, Material, RigidBody,
     SaintVenantKirchhoff, Structure,
 };
-use floe_isph::{ArtificialViscosity, ConjugateGradient, Fluid, FluidParams, Isph};
+use floe_isph::{ArtificialViscosity, ConjugateGradient, Fluid, FluidParams, Isph, PpeSource};
 use floe_kernel::{
     CellGrid, CubicSpline, Kernel, NeighbourList, ParticleSet, Periodicity, Vector, lattice,
 };
@@ -57,6 +57,10 @@ pub struct FloatingBox {
     /// Height of a lid that closes the tank (three wall layers above it; a multiple of the
     /// spacing). `None`: an open tank, its walls up to `depth + box height + 4 Δx`.
     pub lid: Option<f64>,
+    /// The fluid's PPE source ([`Tank::with_source`]): `PpeSource::DivergenceFree` (the
+    /// paper's), or the paper scene's `PpeSource::Blend(0.05)`, whose density memory
+    /// removes a spurious particle-scale stiffness from the small-amplitude heave.
+    pub source: PpeSource,
 }
 
 /// One sample of a [`FloatingBox`] run.
@@ -289,6 +293,36 @@ pub struct Tank {
     pub kernel: CubicSpline<2>,
 }
 
+impl Tank {
+    /// The same tank with the PPE source `source` (PHYSICS.md §2, eq. 7) in place of
+    /// [`FluidParams::water`]'s divergence-free one.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`](crate::Error) naming the source blend if the fluid's
+    /// parameter check refuses it (a blend outside `[0, 1]`).
+    pub fn with_source(mut self, source: PpeSource) -> Result<Self> {
+        let mut params = self.isph.params().clone();
+        params.source = source;
+        let blend = match source {
+            PpeSource::Blend(a) => a,
+            PpeSource::DivergenceFree => 0.0,
+            PpeSource::DensityInvariant => 1.0,
+        };
+        self.isph = Isph::new(
+            self.kernel,
+            params,
+            Periodicity::none(),
+            Box::new(ConjugateGradient::default()),
+        )
+        .map_err(|_| crate::Error::InvalidParameter {
+            name: "source blend",
+            value: blend,
+            rule: "0 <= blend <= 1",
+        })?;
+        Ok(self)
+    }
+}
+
 /// The [`Tank`] of water filling `[0, width] × [0, depth]` on the lattice of spacing `dx`
 /// except where `solid` holds, with three wall layers beside it up to the height `top` and,
 /// if `floor`, under it.
@@ -380,7 +414,8 @@ pub fn floating_box(case: &FloatingBox) -> Result<FloatingBoxRun> {
         rule: "the floating-box scene could not be built from this value",
     };
     let top = case.lid.unwrap_or(case.depth + bh + 4.0 * dx);
-    let mut tank = water_tank(case.tank_width, case.depth, top, dx, true, in_box)?;
+    let mut tank =
+        water_tank(case.tank_width, case.depth, top, dx, true, in_box)?.with_source(case.source)?;
     if let Some(lid) = case.lid {
         let t = 3.0 * dx;
         let cover = lattice::fill_box(
@@ -486,6 +521,7 @@ pub fn sloshing_tank(n_depth: usize, amplitude: f64, periods: f64) -> FloatingBo
         coupling_iterations: 30,
         sway: Some(Sway { amplitude, omega }),
         lid: Some((0.4 / dx).round() * dx),
+        source: PpeSource::DivergenceFree,
     }
 }
 

@@ -1,15 +1,17 @@
-//! Floating rigid box at rest (issue 6): draft after settling against Archimedes, and
-//! Newton's third law of the interface forces at every step.
+//! Floating rigid box at rest (issue 6): draft after settling against Archimedes, Newton's
+//! third law of the interface forces at every step, and the heave period against linear
+//! potential flow in the same tank.
 
-use floe_coupling::cases::{FloatingBox, FloatingBoxRun, floating_box};
+use floe_coupling::cases::{FloatingBox, FloatingBoxRun, floating_box, heave_period, tank_heave};
+use floe_isph::PpeSource;
 
 /// A 0.2 m × 0.1 m box in a 0.6 m wide tank of 0.2 m of water, 20 particles over the
 /// depth, free to heave, sway and roll, 3 s. The box is placed on the fluid's lattice with
 /// its bottom at `depth − initial_draft`; the fluid's `P = 0` level is the free-surface
 /// particle centres, half a spacing below, so the box starts half a spacing (10% of the
 /// draft at ratio 0.5) shallower than it floats and has to sink to its equilibrium.
-fn run(ratio: f64, initial_draft: f64) -> FloatingBoxRun {
-    floating_box(&FloatingBox {
+fn case(ratio: f64, initial_draft: f64, source: PpeSource) -> FloatingBox {
+    FloatingBox {
         tank_width: 0.6,
         depth: 0.2,
         size: (0.2, 0.1),
@@ -22,8 +24,12 @@ fn run(ratio: f64, initial_draft: f64) -> FloatingBoxRun {
         coupling_iterations: 1,
         sway: None,
         lid: None,
-    })
-    .unwrap()
+        source,
+    }
+}
+
+fn run(ratio: f64, initial_draft: f64) -> FloatingBoxRun {
+    floating_box(&case(ratio, initial_draft, PpeSource::DivergenceFree)).unwrap()
 }
 
 /// Mean of `f` over the samples with `t ∈ [a, b]`.
@@ -99,4 +105,52 @@ fn box_of_half_the_water_density_floats_at_archimedes_draft() {
 #[test]
 fn ice_density_box_floats_at_archimedes_draft() {
     check(0.917, 0.09);
+}
+
+/// Draft and heave period with the paper scene's PPE source (`Blend(0.05)`, `scenes/`): the
+/// box released a spacing (1 cm) above its lattice draft, its period over the first five
+/// crossings of its settled height (mean over `t ∈ [2, 3]` s) against linear potential flow
+/// in the same closed tank (`cases::tank_heave`: 0.711 s at ratio 0.5, 0.826 s at 0.917)
+/// within the issue's 10%, and its draft over `t ∈ [2, 3]` s within the issue's 2% of
+/// Archimedes. Measured (6 s runs released 1 cm higher, `floating_box` example, ratios
+/// 0.5 / 0.917): heave +3.9% / −1.1% at 20 over the depth, +2.2% / +4.4% at 40, 0.917 at
+/// 80 +3.6%; drafts −0.8% / −1.9%, −1.2% / −1.7%, −2.1% (80). The divergence-free source
+/// alone meets the draft (the test above) but not the heave (0.917: −11.6% at 20, −12.6% at
+/// 40; its box stops heaving after a heavily damped first period and then moves at a
+/// period of the particle scale, docs/validation/README.md).
+fn check_heave(ratio: f64) {
+    let dx = 0.01;
+    let c = case(
+        ratio,
+        ((ratio * 0.1 / dx).round() - 1.0) * dx,
+        PpeSource::Blend(0.05),
+    );
+    let r = floating_box(&c).unwrap();
+    let settled = mean(&r, 2.0, 3.0, |s| s.centre);
+    let period = heave_period(&r.samples, settled).expect("five crossings in 3 s");
+    let theory = tank_heave(&c).expect("a heave mode").period;
+    let error = period / theory - 1.0;
+    let draft = mean(&r, 2.0, 3.0, |s| s.draft) / r.archimedes - 1.0;
+    println!(
+        "floating box ratio {ratio}, PPE source blended 5% density-invariant: heave period \
+         {period:.4} s vs potential flow in the tank {theory:.4} s: error {:.2}%; draft over \
+         t in [2, 3] s {:.2}% from Archimedes; {} steps, {:.1} s",
+        100.0 * error,
+        100.0 * draft,
+        r.samples.len(),
+        r.wall_seconds
+    );
+    // Issue 6 acceptance, both points with this one source.
+    assert!(error.abs() <= 0.10, "heave period error {error}");
+    assert!(draft.abs() <= 0.02, "draft error {draft}");
+}
+
+#[test]
+fn half_density_box_heaves_at_the_potential_flow_period() {
+    check_heave(0.5);
+}
+
+#[test]
+fn ice_density_box_heaves_at_the_potential_flow_period() {
+    check_heave(0.917);
 }

@@ -8,6 +8,7 @@ use floe_coupling::CouplingIterations;
 use floe_coupling::cases::{
     FloatingBox, FloatingBoxRun, floating_box, heave_period, heave_period_estimate, tank_heave,
 };
+use floe_isph::PpeSource;
 
 /// The floating box of `tests/it/floating_box.rs` (0.2 m × 0.1 m in a 0.6 m wide tank of
 /// 0.2 m of water, 20 particles over the depth, free) at density ratio 0.2, released at its
@@ -26,6 +27,7 @@ fn light_box(iterations: usize) -> (FloatingBox, floe_coupling::Result<FloatingB
         coupling_iterations: iterations,
         sway: None,
         lid: None,
+        source: PpeSource::DivergenceFree,
     };
     let run = floating_box(&case);
     (case, run)

@@ -2,6 +2,7 @@
 //! a rigid box twice as dense as water, released on the floor of a tank, rests there.
 
 use floe_coupling::cases::{FloatingBox, floating_box};
+use floe_isph::PpeSource;
 
 /// The box of `tests/it/floating_box.rs` (0.2 m × 0.1 m, 0.6 m wide tank, 0.2 m of water, 20
 /// particles over the depth, Δx = 1 cm) at density ratio 2, released with its bottom on the
@@ -29,6 +30,7 @@ fn a_heavy_box_rests_on_the_floor() {
         coupling_iterations: 1,
         sway: None,
         lid: None,
+        source: PpeSource::DivergenceFree,
     })
     .expect("the run");
     let deepest = run
