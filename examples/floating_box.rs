@@ -13,13 +13,13 @@
 //! Measured (`InterfacePressure::Renormalised`, issue 6; the reference for the period is
 //! linear potential flow in the same closed tank, `tank_heave`: 0.711 s at ratio 0.5, 0.826 s
 //! at 0.917): with the divergence-free source the draft is within 1.5% of Archimedes from 20
-//! particles over the depth, but after a heavily damped first period the box moves at a
+//! particles over the depth (released on the lattice), but after a heavily damped first period the box moves at a
 //! period of the particle scale (five crossings −8.0% / −13.9% at 20 over the depth, −9.3% /
 //! −34% at 40, released on the lattice). With `BLEND = 0.05` (the paper scene's source) and
 //! the box released 1 cm higher (`RELEASE` 1, 2, 4 at 20, 40, 80 over the depth) it heaves
-//! at the tank's period: +3.9% / −1.1% at 20, +2.2% / +4.4% at 40, +3.6% at 80 (0.917), the
-//! draft 0.8–2.1% shallower than Archimedes; e.g. `-- 0.917 40 6 1 out/fb 1 1 2 0.05`
-//! (47 s).
+//! at the tank's period: +3.9% / −1.1% at 20, +2.2% / +4.4% at 40, +4.4% / +3.6% at 80,
+//! the draft 0.8–2.2% shallower than Archimedes (not falling with the spacing); e.g.
+//! `-- 0.917 40 6 1 out/fb 1 1 2 0.05` (47 s).
 //! Writes `draft.csv` (t, draft, height of the box's bottom, vertical force over weight, box speed, Newton residual) and
 //! `summary.csv` (draft vs Archimedes, heave period vs the estimate, cost).
 
