@@ -17,7 +17,7 @@
 //! period of the particle scale (five crossings −8.0% / −13.9% at 20 over the depth, −9.3% /
 //! −34% at 40, released on the lattice). With `BLEND = 0.05` (the paper scene's source) and
 //! the box released 1 cm higher (`RELEASE` 1, 2, 4 at 20, 40, 80 over the depth) it heaves
-//! at the tank's period: +3.9% / −1.1% at 20, +2.2% / +4.4% at 40, +4.4% / +3.6% at 80,
+//! at the tank's period: +3.8% / −1.2% at 20, +2.0% / +2.1% at 40, +6.2% / +6.8% at 80,
 //! the draft 0.8–2.2% shallower than Archimedes (not falling with the spacing); e.g.
 //! `-- 0.917 40 6 1 out/fb 1 1 2 0.05` (47 s).
 //! Writes `draft.csv` (t, draft, height of the box's bottom, vertical force over weight, box speed, Newton residual) and

@@ -113,10 +113,10 @@ fn ice_density_box_floats_at_archimedes_draft() {
 /// in the same closed tank (`cases::tank_heave`: 0.711 s at ratio 0.5, 0.826 s at 0.917)
 /// within the 10%, and its draft over `t ∈ [2, 3]` s within the 2% of
 /// Archimedes. Measured (6 s runs released 1 cm higher, `floating_box` example, ratios
-/// 0.5 / 0.917): heave +3.9% / −1.1% at 20 over the depth, +2.2% / +4.4% at 40, +4.4% /
-/// +3.6% at 80; drafts −0.8% / −1.9%, −1.2% / −1.7%, −2.2% / −2.1% (not falling with the
+/// 0.5 / 0.917): heave +3.8% / −1.2% at 20 over the depth, +2.0% / +2.1% at 40, +6.2% /
+/// +6.8% at 80; drafts −0.8% / −1.9%, −1.2% / −1.7%, −2.2% / −2.1% (not falling with the
 /// spacing: this test holds at the CI's resolution, not beyond 40). The divergence-free source
-/// alone meets the draft (the test above) but not the heave (0.917: −11.6% at 20, −12.6% at
+/// alone meets the draft (the test above) but not the heave (0.917: −11.6% at 20, −12.9% at
 /// 40; its box stops heaving after a heavily damped first period and then moves at a
 /// period of the particle scale, docs/validation/README.md).
 fn check_heave(ratio: f64) {
