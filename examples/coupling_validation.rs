@@ -7,8 +7,8 @@
 //!   worst step's Newton residual of the interface forces;
 //! - the same box released 1 cm higher (6 s): with the divergence-free source at 20 over the
 //!   depth, the heave period while the swing is large (t < 1.5 s) and once it has decayed
-//!   (t ≥ 3 s); with the paper scene's source (`PpeSource::Blend(0.05)`) at 20 and 40 over
-//!   the depth, also the draft and the first five crossings;
+//!   (t ≥ 3 s); with the paper scene's source (`PpeSource::Blend(0.05)`, the step capped at
+//!   2.25 ms) at 20 and 40 over the depth, also the draft and the first five crossings;
 //! - hydrostatic plate (O'Connor & Rogers 2021): mid-span deflection over t ∈ [0.25, 0.5] s
 //!   against plate theory and against the same plate loaded dry, with the default solid
 //!   (linear gradient, clamped particles) at `PLATE` particles through the thickness, and
@@ -111,7 +111,8 @@ fn bound(
 
 /// The floating box of the issue: 0.2 m × 0.1 m in a tank 0.6 m wide with 0.2 m of water,
 /// free, released `release` whole spacings above its lattice-rounded draft.
-/// `blend`: the density-invariant weight of the PPE source (0: divergence-free).
+/// `blend`: the density-invariant weight of the PPE source (0: divergence-free), with the
+/// step capped at [`BLEND_MAX_DT`].
 fn box_case(ratio: f64, n_depth: usize, t_end: f64, release: u32, blend: f64) -> FloatingBox {
     let (depth, height) = (0.2, 0.1);
     let dx = depth / n_depth as f64;
@@ -133,8 +134,19 @@ fn box_case(ratio: f64, n_depth: usize, t_end: f64, release: u32, blend: f64) ->
         } else {
             PpeSource::DivergenceFree
         },
+        max_dt: if blend > 0.0 {
+            BLEND_MAX_DT
+        } else {
+            f64::INFINITY
+        },
     }
 }
+
+/// The step cap of the blended floating boxes (s): the blended source's density term is
+/// weighted by `1/Δt²` and the box's equilibrium depends on the step (`FloatingBox::max_dt`);
+/// from 9.1 ms (the fluid's own limit at 20 over the depth) to 4.5 and 2.25 ms the draft
+/// at 20 over the depth goes −1.9%, +0.4%, +0.6% (ratio 0.917), −0.8%, −0.4%, +0.3% (0.5).
+const BLEND_MAX_DT: f64 = 2.25e-3;
 
 /// Mean of `f` over the samples with `t ≥ from`.
 fn mean_from(run: &FloatingBoxRun, from: f64, f: fn(&BoxSample) -> f64) -> f64 {
@@ -179,7 +191,11 @@ fn floating_boxes(rows: &mut Vec<Row>) -> Result<Vec<Curve>, String> {
                 variant += &format!(", released {:.0} mm higher", 1e3 * lift);
             }
             if blend > 0.0 {
-                variant += &format!(", PPE source {:.0}% density-invariant", 100.0 * blend);
+                variant += &format!(
+                    ", PPE source {:.0}% density-invariant, Δt ≤ {} ms",
+                    100.0 * blend,
+                    1e3 * BLEND_MAX_DT
+                );
             }
             rows.push(bound(
                 CASE,

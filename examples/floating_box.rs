@@ -4,12 +4,13 @@
 //! the same tank.
 //!
 //! ```text
-//! cargo run --release --example floating_box -- [DENSITY_RATIO=0.5] [N_DEPTH=20] [T_END=3] [RELAXATION=1] [OUT_DIR] [ITERATIONS=1] [FREE=1] [RELEASE=0] [BLEND=0]
+//! cargo run --release --example floating_box -- [DENSITY_RATIO=0.5] [N_DEPTH=20] [T_END=3] [RELAXATION=1] [OUT_DIR] [ITERATIONS=1] [FREE=1] [RELEASE=0] [BLEND=0] [MAX_DT=inf]
 //! ```
 //! `RELEASE`: whole spacings by which the box starts above its lattice-rounded draft (a
 //! larger first excursion; the water fills the lattice under it). `BLEND`: weight of the
 //! density-invariant part of the PPE source (`PpeSource::Blend`; 0: divergence-free, the
-//! paper's; the paper scene's flume uses 0.05).
+//! paper's; the paper scene's flume uses 0.05). `MAX_DT`: cap on the step (s; the blended
+//! source's equilibrium depends on it, `FloatingBox::max_dt`).
 //! Measured (`InterfacePressure::Renormalised`, issue 6; the reference for the period is
 //! linear potential flow in the same closed tank, `tank_heave`: 0.711 s at ratio 0.5, 0.826 s
 //! at 0.917): with the divergence-free source the draft is within 1.5% of Archimedes from 20
@@ -44,6 +45,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // Released on the lattice with its draft rounded to whole spacings.
     let release: u32 = common::arg(7, "RELEASE", 0)?;
     let blend: f64 = common::arg(8, "BLEND", 0.0)?;
+    let max_dt: f64 = common::arg(9, "MAX_DT", f64::INFINITY)?;
     let initial_draft = ((ratio * size.1 / dx).round() - f64::from(release)) * dx;
     let case = FloatingBox {
         tank_width: width,
@@ -63,6 +65,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         } else {
             PpeSource::DivergenceFree
         },
+        max_dt,
     };
     let run = floating_box(&case)?;
     let settled = |f: fn(&floe::coupling::cases::BoxSample) -> f64| {
@@ -115,9 +118,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     )?;
     common::write_csv(
         &out.join("summary.csv"),
-        "density_ratio,n_depth,relaxation,blend,draft,archimedes,heave_period,first_excursion_x2,tank_period,estimate,fluid_particles,box_particles,steps,wall_s",
+        "density_ratio,n_depth,relaxation,blend,max_dt,draft,archimedes,heave_period,first_excursion_x2,tank_period,estimate,fluid_particles,box_particles,steps,wall_s",
         [format!(
-            "{ratio},{n_depth},{relaxation},{blend},{draft:.6e},{:.6e},{},{:.5},{tank:.5},{estimate:.5},{},{},{},{:.2}",
+            "{ratio},{n_depth},{relaxation},{blend},{max_dt},{draft:.6e},{:.6e},{},{:.5},{tank:.5},{estimate:.5},{},{},{},{:.2}",
             run.archimedes,
             period.map_or(f64::NAN, |p| p),
             2.0 * lowest.1,

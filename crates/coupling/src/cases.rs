@@ -61,6 +61,12 @@ pub struct FloatingBox {
     /// paper's), or the paper scene's `PpeSource::Blend(0.05)`, whose density memory
     /// removes a spurious particle-scale stiffness from the small-amplitude heave.
     pub source: PpeSource,
+    /// Largest coupled step (s; [`SimulationBuilder::max_dt`]); `f64::INFINITY` leaves the
+    /// step to the fluid (here its force limit `Δt ≤ 0.25 √(h/g)`, 9.1 ms at Δx = 1 cm). The
+    /// blended source's density term is weighted by `1/Δt²`, and the box's equilibrium
+    /// depends on the step: at 20 over the depth its draft is −1.9%, +0.4%, +0.6% of
+    /// Archimedes at Δt = 9.1, 4.5, 2.25 ms (ratio 0.917).
+    pub max_dt: f64,
 }
 
 /// One sample of a [`FloatingBox`] run.
@@ -465,6 +471,7 @@ pub fn floating_box(case: &FloatingBox) -> Result<FloatingBoxRun> {
             max_iterations: case.coupling_iterations,
             ..CouplingIterations::default()
         })
+        .max_dt(case.max_dt)
         .build()?;
     let mut rec = Recorder {
         dx,
@@ -522,6 +529,7 @@ pub fn sloshing_tank(n_depth: usize, amplitude: f64, periods: f64) -> FloatingBo
         sway: Some(Sway { amplitude, omega }),
         lid: Some((0.4 / dx).round() * dx),
         source: PpeSource::DivergenceFree,
+        max_dt: f64::INFINITY,
     }
 }
 

@@ -10,7 +10,7 @@ use floe_isph::PpeSource;
 /// its bottom at `depth − initial_draft`; the fluid's `P = 0` level is the free-surface
 /// particle centres, half a spacing below, so the box starts half a spacing (10% of the
 /// draft at ratio 0.5) shallower than it floats and has to sink to its equilibrium.
-fn case(ratio: f64, initial_draft: f64, source: PpeSource) -> FloatingBox {
+fn case(ratio: f64, initial_draft: f64, t_end: f64, source: PpeSource, max_dt: f64) -> FloatingBox {
     FloatingBox {
         tank_width: 0.6,
         depth: 0.2,
@@ -18,18 +18,26 @@ fn case(ratio: f64, initial_draft: f64, source: PpeSource) -> FloatingBox {
         density_ratio: ratio,
         initial_draft,
         n_depth: 20,
-        t_end: 3.0,
+        t_end,
         free: true,
         relaxation: 1.0,
         coupling_iterations: 1,
         sway: None,
         lid: None,
         source,
+        max_dt,
     }
 }
 
 fn run(ratio: f64, initial_draft: f64) -> FloatingBoxRun {
-    floating_box(&case(ratio, initial_draft, PpeSource::DivergenceFree)).unwrap()
+    floating_box(&case(
+        ratio,
+        initial_draft,
+        3.0,
+        PpeSource::DivergenceFree,
+        f64::INFINITY,
+    ))
+    .unwrap()
 }
 
 /// Mean of `f` over the samples with `t ∈ [a, b]`.
@@ -107,35 +115,41 @@ fn ice_density_box_floats_at_archimedes_draft() {
     check(0.917, 0.09);
 }
 
-/// Draft and heave period with the paper scene's PPE source (`Blend(0.05)`, `scenes/`): the
-/// box released a spacing (1 cm) above its lattice draft, its period over the first five
-/// crossings of its settled height (mean over `t ∈ [2, 3]` s) against linear potential flow
-/// in the same closed tank (`cases::tank_heave`: 0.711 s at ratio 0.5, 0.826 s at 0.917)
-/// within the issue's 10%, and its draft over `t ∈ [2, 3]` s within the issue's 2% of
-/// Archimedes. Measured (6 s runs released 1 cm higher, `floating_box` example, ratios
-/// 0.5 / 0.917): heave +3.8% / −1.2% at 20 over the depth, +2.0% / +2.1% at 40, +6.2% /
-/// +6.8% at 80; drafts −0.8% / −1.9%, −1.2% / −1.7%, −2.2% / −2.1% (not falling with the
-/// spacing: this test holds at the CI's resolution, not beyond 40). The divergence-free source
-/// alone meets the draft (the test above) but not the heave (0.917: −11.6% at 20, −12.9% at
-/// 40; its box stops heaving after a heavily damped first period and then moves at a
-/// period of the particle scale, docs/validation/README.md).
+/// Draft and heave period with the paper scene's PPE source (`Blend(0.05)`, `scenes/`), the
+/// step capped at 4.5 ms (half the fluid's own limit here: the blended source's density
+/// term is weighted by `1/Δt²`, and the box's equilibrium depends on the step,
+/// `FloatingBox::max_dt`): the box released a spacing (1 cm) above its lattice draft, 6 s,
+/// its period over the first five crossings of its settled height (mean over `t ∈ [2, 6]`
+/// s) against linear potential flow in the same closed tank (`cases::tank_heave`: 0.711 s
+/// at ratio 0.5, 0.826 s at 0.917) within the issue's 10%, and its draft over `t ∈ [2, 6]`
+/// s within the issue's 2% of Archimedes (a shorter mean is not settled: over one-second
+/// windows the draft swings by ±2–4% at ratio 0.5). Measured (example `floating_box`,
+/// ratios 0.5 / 0.917, issue 6 notes): draft −0.40% / −0.07%, heave +0.9% / −0.8%; with
+/// the fluid's own step (9.1 ms) the heave is as good (+3.8% / −1.2%) but the draft over
+/// `t ≥ 4` s is −0.8% / −1.9%, and −2.2% / −2.1% at 80 over the depth. The divergence-free
+/// source alone meets the draft (the test above) but not the heave (0.917: −11.6% at 20
+/// over the depth, −12.9% at 40; its box stops heaving after a heavily damped first period
+/// and then moves at a period of the particle scale, docs/validation/README.md), and with
+/// the step capped at 2.25 ms it blows up (ratio 0.5, t = 0.43 s).
 fn check_heave(ratio: f64) {
     let dx = 0.01;
     let c = case(
         ratio,
         ((ratio * 0.1 / dx).round() - 1.0) * dx,
+        6.0,
         PpeSource::Blend(0.05),
+        4.5e-3,
     );
     let r = floating_box(&c).unwrap();
-    let settled = mean(&r, 2.0, 3.0, |s| s.centre);
-    let period = heave_period(&r.samples, settled).expect("five crossings in 3 s");
+    let settled = mean(&r, 2.0, 6.0, |s| s.centre);
+    let period = heave_period(&r.samples, settled).expect("five crossings in 6 s");
     let theory = tank_heave(&c).expect("a heave mode").period;
     let error = period / theory - 1.0;
-    let draft = mean(&r, 2.0, 3.0, |s| s.draft) / r.archimedes - 1.0;
+    let draft = mean(&r, 2.0, 6.0, |s| s.draft) / r.archimedes - 1.0;
     println!(
         "floating box ratio {ratio}, PPE source blended 5% density-invariant: heave period \
          {period:.4} s vs potential flow in the tank {theory:.4} s: error {:.2}%; draft over \
-         t in [2, 3] s {:.2}% from Archimedes; {} steps, {:.1} s",
+         t in [2, 6] s {:.2}% from Archimedes; {} steps, {:.1} s",
         100.0 * error,
         100.0 * draft,
         r.samples.len(),

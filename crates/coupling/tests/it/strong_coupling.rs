@@ -28,6 +28,7 @@ fn light_box(iterations: usize) -> (FloatingBox, floe_coupling::Result<FloatingB
         sway: None,
         lid: None,
         source: PpeSource::DivergenceFree,
+        max_dt: f64::INFINITY,
     };
     let run = floating_box(&case);
     (case, run)

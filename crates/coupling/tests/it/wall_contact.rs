@@ -31,6 +31,7 @@ fn a_heavy_box_rests_on_the_floor() {
         sway: None,
         lid: None,
         source: PpeSource::DivergenceFree,
+        max_dt: f64::INFINITY,
     })
     .expect("the run");
     let deepest = run
