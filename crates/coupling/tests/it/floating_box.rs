@@ -6,8 +6,9 @@ use floe_coupling::cases::{FloatingBox, FloatingBoxRun, floating_box, heave_peri
 use floe_isph::PpeSource;
 
 /// A 0.2 m × 0.1 m box in a 0.6 m wide tank of 0.2 m of water, 20 particles over the
-/// depth, free to heave, sway and roll, 3 s. The box is placed on the fluid's lattice with
-/// its bottom at `depth − initial_draft`; the fluid's `P = 0` level is the free-surface
+/// depth, free to heave, sway and roll, for `t_end` with the PPE `source` and the step
+/// capped at `max_dt`. The box is placed on the fluid's lattice with its bottom at
+/// `depth − initial_draft`; the fluid's `P = 0` level is the free-surface
 /// particle centres, half a spacing below, so the box starts half a spacing (10% of the
 /// draft at ratio 0.5) shallower than it floats and has to sink to its equilibrium.
 fn case(ratio: f64, initial_draft: f64, t_end: f64, source: PpeSource, max_dt: f64) -> FloatingBox {
@@ -123,9 +124,9 @@ fn ice_density_box_floats_at_archimedes_draft() {
 /// s) against linear potential flow in the same closed tank (`cases::tank_heave`: 0.711 s
 /// at ratio 0.5, 0.826 s at 0.917) within the issue's 10%, and its draft over `t ∈ [2, 6]`
 /// s within the issue's 2% of Archimedes (a shorter mean is not settled: over one-second
-/// windows the draft swings by ±2–4% at ratio 0.5). Measured (example `floating_box`,
-/// ratios 0.5 / 0.917, issue 6 notes): draft −0.40% / −0.07%, heave +0.9% / −0.8%; with
-/// the fluid's own step (9.1 ms) the heave is as good (+3.8% / −1.2%) but the draft over
+/// windows the draft swings by ±2–4% at ratio 0.5). Measured (ratios 0.5 / 0.917): draft
+/// −0.40% / −0.07%, heave +0.83% / −0.99%. With the fluid's own step (9.1 ms; example
+/// `floating_box`, issue 6 notes) the heave is as good (+3.8% / −1.2%) but the draft over
 /// `t ≥ 4` s is −0.8% / −1.9%, and −2.2% / −2.1% at 80 over the depth. The divergence-free
 /// source alone meets the draft (the test above) but not the heave (0.917: −11.6% at 20
 /// over the depth, −12.9% at 40; its box stops heaving after a heavily damped first period
