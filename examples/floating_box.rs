@@ -20,7 +20,7 @@
 //! the box released 1 cm higher (`RELEASE` 1, 2, 4 at 20, 40, 80 over the depth) it heaves
 //! at the tank's period: +3.8% / −1.2% at 20, +2.0% / +2.1% at 40, +6.2% / +6.8% at 80,
 //! the draft 0.8–2.2% shallower than Archimedes (not falling with the spacing); with
-//! `MAX_DT = 2.25e-3` the drafts at 20 and 40 are within 0.7% and the heave within 4%, e.g.
+//! `MAX_DT = 2.25e-3` the drafts at 20, 40, 80 are within 1.1% and the heave within 4%, e.g.
 //! `-- 0.917 40 6 1 out/fb 1 1 2 0.05 2.25e-3` (−0.32%, +2.6%; 2.5 min).
 //! Writes `draft.csv` (t, draft, height of the box's bottom, vertical force over weight, box speed, Newton residual) and
 //! `summary.csv` (draft vs Archimedes, heave period vs the estimate, cost).
