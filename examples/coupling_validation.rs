@@ -24,8 +24,8 @@
 //! ```text
 //! cargo run --release --example coupling_validation -- [OUT_DIR=docs/validation] [PLATE=3,4]
 //! ```
-//! 34 minutes on two cores with another run beside it (2045 s); the gate (1232 s) and the
-//! 4-across plates (97 s, 520 s) are most of it.
+//! 37 minutes on two cores with another run beside it (2202 s); the gate (1215 s), the
+//! 4-across plates (87 s, 415 s) and the floating boxes (386 s) are most of it.
 
 mod common;
 #[path = "common/plot.rs"]
