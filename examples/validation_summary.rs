@@ -894,7 +894,8 @@ fn markdown(cases: &[Case], skipped: &[String]) -> String {
 
 /// Short legend names of `cases` (one panel): the parts of each case's name (split at
 /// `", "`) that not all of them share, cut to the shortest leading run that tells the case
-/// from the others, with the variant; the measure too where that is still ambiguous.
+/// from the others, with the variant; the measure too where that is still ambiguous, first
+/// without its reference (the part from `" vs "`).
 fn legend_names(cases: &[&Case]) -> Vec<String> {
     let parts =
         |c: &Case| -> Vec<String> { c.first().case.split(", ").map(String::from).collect() };
@@ -914,6 +915,10 @@ fn legend_names(cases: &[&Case]) -> Vec<String> {
         let mut names: Vec<String> = (1..=own.len())
             .map(|k| join(&[&own[..k].join(", "), &r.variant]))
             .collect();
+        // The measure without its reference (" vs …": the panel's error is against it).
+        let measure = r.measure.split(" vs ").next().unwrap_or(&r.measure);
+        let measure = measure.trim_end_matches([',', ' ']);
+        names.push(join(&[&own.join(", "), &r.variant, measure]));
         names.push(join(&[&own.join(", "), &r.variant, &r.measure]));
         names
     };
@@ -935,7 +940,8 @@ fn legend_names(cases: &[&Case]) -> Vec<String> {
 }
 
 /// `summary.png`: error (%) against wall time (s), log-log, one panel per study (the fluid,
-/// heat and piston studies in two), one series per case with two or more resolutions.
+/// heat, piston and coupling studies in two), one series per case with two or more
+/// resolutions.
 fn plot_summary(path: &Path, cases: &[Case]) -> Result<(), Error> {
     // (title, study, text that the case (`true`) or the measure (`false`) starts with,
     // whether such cases are in (`true`) or out).
@@ -948,7 +954,18 @@ fn plot_summary(path: &Path, cases: &[Case]) -> Result<(), Error> {
             true,
         ),
         ("solids (elastic.csv)", "elastic.csv", (true, ""), true),
-        ("coupling (coupling.csv)", "coupling.csv", (true, ""), true),
+        (
+            "coupling: floating box (coupling.csv)",
+            "coupling.csv",
+            (true, "floating box"),
+            true,
+        ),
+        (
+            "coupling: plate (coupling.csv)",
+            "coupling.csv",
+            (true, "floating box"),
+            false,
+        ),
         (
             "heat: Gaussian diffusion (heat.csv)",
             "heat.csv",

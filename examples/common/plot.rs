@@ -420,10 +420,22 @@ fn draw(area: &DrawingArea<Canvas<'_>, Shift>, panel: &Panel) -> Result<(), Stri
         .position(legend_corner(panel, &x, &y))
         .background_style(WHITE.mix(0.85))
         .border_style(RGBColor(160, 160, 160))
-        .label_font(("sans-serif", 15))
+        .label_font(("sans-serif", legend_font(panel)))
         .legend_area_size(40)
         .draw()
         .map_err(err)
+}
+
+/// The legend's font size: 15, or 11 where a name is longer than 60 characters (a panel of
+/// long case names would push its legend out of the chart).
+fn legend_font(panel: &Panel) -> u32 {
+    let longest = panel
+        .series
+        .iter()
+        .map(|s| s.name.chars().count())
+        .max()
+        .unwrap_or(0);
+    if longest > 60 { 11 } else { 15 }
 }
 
 /// The corner of the panel for the legend: the one with the least drawn in the 40% × 40%
