@@ -129,11 +129,7 @@ fn box_case(ratio: f64, n_depth: usize, t_end: f64, release: u32, blend: f64) ->
         coupling_iterations: 1,
         sway: None,
         lid: None,
-        source: if blend > 0.0 {
-            PpeSource::Blend(blend)
-        } else {
-            PpeSource::DivergenceFree
-        },
+        source: PpeSource::with_density_weight(blend),
         max_dt: if blend > 0.0 {
             BLEND_MAX_DT
         } else {
@@ -205,13 +201,17 @@ fn floating_boxes(rows: &mut Vec<Row>) -> Result<Vec<Curve>, String> {
                 (newton, 0.0),
                 cost,
             ));
-            if release == 0 || blend > 0.0 {
-                let draft = mean_from(&run, 2.0 / 3.0 * t_end, |s| s.draft);
+            // The runs judged against the points (the released divergence-free run is
+            // for its windows only), over the last third of the run.
+            let judged = release == 0 || blend > 0.0;
+            let settled_from = 2.0 / 3.0 * t_end;
+            if judged {
+                let draft = mean_from(&run, settled_from, |s| s.draft);
                 rows.push(against(
                     CASE,
                     &variant,
                     &resolution,
-                    format!("draft (t ≥ {:.0} s) vs Archimedes", 2.0 / 3.0 * t_end),
+                    format!("draft (t ≥ {settled_from:.0} s) vs Archimedes"),
                     (draft, run.archimedes),
                     cost,
                 ));
@@ -231,8 +231,8 @@ fn floating_boxes(rows: &mut Vec<Row>) -> Result<Vec<Curve>, String> {
                     cost,
                 ));
             }
-            if release == 0 || blend > 0.0 {
-                let equilibrium = mean_from(&run, 2.0 / 3.0 * t_end, |s| s.centre);
+            if judged {
+                let equilibrium = mean_from(&run, settled_from, |s| s.centre);
                 if let Some(period) = heave_period(&run.samples, equilibrium) {
                     rows.push(against(
                         CASE,

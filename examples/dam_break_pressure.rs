@@ -31,18 +31,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let alpha: f64 = common::arg(2, "AV_ALPHA", 0.0)?;
     let out = common::out_dir(3, "out/dam_break_pressure")?;
     let mut params = buchner_params();
-    let default_blend = match params.source {
-        PpeSource::Blend(a) => a,
-        _ => 0.0,
-    };
-    let blend: f64 = common::arg(4, "DENSITY_BLEND", default_blend)?;
+    let blend: f64 = common::arg(4, "DENSITY_BLEND", params.source.density_weight())?;
     let height = 0.6;
     // 0 is the divergence-free source; anything else is checked by `FluidParams::validate`.
-    params.source = if blend == 0.0 {
-        PpeSource::DivergenceFree
-    } else {
-        PpeSource::Blend(blend)
-    };
+    params.source = PpeSource::with_density_weight(blend);
     if alpha > 0.0 {
         let mut av = ArtificialViscosity::for_depth(9.81, height);
         av.alpha = alpha;

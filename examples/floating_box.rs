@@ -61,11 +61,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         coupling_iterations,
         sway: None,
         lid: None,
-        source: if blend > 0.0 {
-            PpeSource::Blend(blend)
-        } else {
-            PpeSource::DivergenceFree
-        },
+        source: PpeSource::with_density_weight(blend),
         max_dt,
     };
     let run = floating_box(&case)?;

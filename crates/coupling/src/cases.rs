@@ -309,24 +309,28 @@ impl Tank {
     pub fn with_source(mut self, source: PpeSource) -> Result<Self> {
         let mut params = self.isph.params().clone();
         params.source = source;
-        let blend = match source {
-            PpeSource::Blend(a) => a,
-            PpeSource::DivergenceFree => 0.0,
-            PpeSource::DensityInvariant => 1.0,
-        };
-        self.isph = Isph::new(
-            self.kernel,
-            params,
-            Periodicity::none(),
-            Box::new(ConjugateGradient::default()),
-        )
-        .map_err(|_| crate::Error::InvalidParameter {
-            name: "source blend",
-            value: blend,
-            rule: "0 <= blend <= 1",
-        })?;
+        self.isph =
+            tank_solver(self.kernel, params).map_err(|_| crate::Error::InvalidParameter {
+                name: "source blend",
+                value: source.density_weight(),
+                rule: "0 <= blend <= 1",
+            })?;
         Ok(self)
     }
+}
+
+/// A [`Tank`]'s solver: `params` with `kernel`, no periodicity and the
+/// `ConjugateGradient::default()` pressure solve.
+fn tank_solver(
+    kernel: CubicSpline<2>,
+    params: FluidParams<2>,
+) -> floe_isph::Result<Isph<CubicSpline<2>, 2>> {
+    Isph::new(
+        kernel,
+        params,
+        Periodicity::none(),
+        Box::new(ConjugateGradient::default()),
+    )
 }
 
 /// The [`Tank`] of water filling `[0, width] × [0, depth]` on the lattice of spacing `dx`
@@ -368,13 +372,7 @@ pub fn water_tank(
     let mut params = FluidParams::<2>::water();
     params.artificial_viscosity = Some(ArtificialViscosity::for_depth(9.81, depth));
     let kernel = CubicSpline::<2>::new(1.3 * dx).map_err(|_| bad())?;
-    let isph = Isph::new(
-        kernel,
-        params,
-        Periodicity::none(),
-        Box::new(ConjugateGradient::default()),
-    )
-    .map_err(|_| bad())?;
+    let isph = tank_solver(kernel, params).map_err(|_| bad())?;
     let fluid = Fluid::new(ParticleSet::from_lattice(water, dx, 1000.0).map_err(|_| bad())?)
         .map_err(|_| bad())?;
     let walls = ParticleSet::from_lattice(walls, dx, 1000.0).map_err(|_| bad())?;

@@ -16,6 +16,41 @@ pub enum PpeSource {
     Blend(f64),
 }
 
+impl PpeSource {
+    /// The weight `α` of the density-invariant part: 0, 1, or the blend's `α`; the
+    /// divergence-free part weighs `1 − α`.
+    ///
+    /// ```
+    /// use floe_isph::PpeSource;
+    /// assert_eq!(PpeSource::DivergenceFree.density_weight(), 0.0);
+    /// assert_eq!(PpeSource::Blend(0.05).density_weight(), 0.05);
+    /// ```
+    pub fn density_weight(self) -> f64 {
+        match self {
+            Self::DivergenceFree => 0.0,
+            Self::DensityInvariant => 1.0,
+            Self::Blend(a) => a,
+        }
+    }
+
+    /// The source whose density-invariant weight is `alpha`: the divergence-free one for
+    /// `alpha = 0` (none of the density summation's cost), `Blend(alpha)` otherwise (an
+    /// `alpha` outside `[0, 1]` is refused by the parameter check).
+    ///
+    /// ```
+    /// use floe_isph::PpeSource;
+    /// assert_eq!(PpeSource::with_density_weight(0.0), PpeSource::DivergenceFree);
+    /// assert_eq!(PpeSource::with_density_weight(0.05), PpeSource::Blend(0.05));
+    /// ```
+    pub fn with_density_weight(alpha: f64) -> Self {
+        if alpha == 0.0 {
+            Self::DivergenceFree
+        } else {
+            Self::Blend(alpha)
+        }
+    }
+}
+
 /// Discretisation of the velocity divergence in the PPE's divergence-free source.
 ///
 /// The corrector applies the corrected gradient `G_i P = L_i Σ_j V_j (P_j - P_i) ∇_i W_ij`,

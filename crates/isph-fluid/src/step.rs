@@ -1,7 +1,7 @@
 //! The projection step (PHYSICS.md §2, the paper's eqs. 3–7).
 
 use crate::ppe::{DIRICHLET, PpeSystem};
-use crate::{Divergence, Error, FluidParams, PpeSource, PressureGradient, PressureSolver, Result};
+use crate::{Divergence, Error, FluidParams, PressureGradient, PressureSolver, Result};
 use floe_kernel::operators::{self, Pairs};
 use floe_kernel::{CellGrid, Kernel, Matrix, NeighbourList, ParticleSet, Periodicity, Vector};
 use rayon::prelude::*;
@@ -592,11 +592,8 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
         let eps2 = (self.params.epsilon * self.kernel.h()).powi(2);
         // Source s_i (PHYSICS.md §2): divergence of u* over the fluid, and/or density deficit.
         let n = x.len();
-        let (alpha_df, alpha_di) = match self.params.source {
-            PpeSource::DivergenceFree => (1.0, 0.0),
-            PpeSource::DensityInvariant => (0.0, 1.0),
-            PpeSource::Blend(a) => (1.0 - a, a),
-        };
+        let alpha_di = self.params.source.density_weight();
+        let alpha_df = 1.0 - alpha_di;
         if alpha_df > 0.0 {
             self.source_divergence(x, boundaries, dt)?;
             for s in self.scalar.iter_mut() {

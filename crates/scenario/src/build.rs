@@ -110,9 +110,7 @@ impl Scene {
                 ..ArtificialViscosity::for_depth(g, water.depth)
             });
         }
-        if water.density_blend > 0.0 {
-            params.source = PpeSource::Blend(water.density_blend);
-        }
+        params.source = PpeSource::with_density_weight(water.density_blend);
         if !water.shifting {
             params.shifting = None;
         }
