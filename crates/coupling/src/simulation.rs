@@ -995,7 +995,7 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
         }
         self.save_snapshot();
         let (step, time) = (self.steps, self.time);
-        let result = self.advance(dt, limit);
+        let result = floe_kernel::in_pool(|| self.advance(dt, limit));
         if result.is_err() {
             self.halted = Some((step, time));
         }

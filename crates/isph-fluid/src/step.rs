@@ -235,6 +235,16 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
         boundaries: &mut [Boundary<'_, D>],
         dt: f64,
     ) -> Result<StepReport> {
+        floe_kernel::in_pool(|| self.step_on_pool(fluid, boundaries, dt))
+    }
+
+    /// [`step`](Self::step)'s work, on a thread of rayon's pool ([`floe_kernel::in_pool`]).
+    fn step_on_pool(
+        &mut self,
+        fluid: &mut Fluid<D>,
+        boundaries: &mut [Boundary<'_, D>],
+        dt: f64,
+    ) -> Result<StepReport> {
         let start = Instant::now();
         if !(dt.is_finite() && dt > 0.0) {
             return Err(Error::InvalidParameter {

@@ -76,6 +76,21 @@ pub type Matrix<const D: usize> = nalgebra::SMatrix<f64, D, D>;
 /// sequential loop for a finiteness check over 10⁶ positions).
 pub(crate) const LIGHT_CHUNK: usize = 4096;
 
+/// Runs `f` on a thread of rayon's global pool (on this thread if it is one already) and
+/// returns its result. The parallel loops inside then start from a worker: a loop of one
+/// task runs inline, and two callers (two simulations on two threads) each keep a worker
+/// busy, where from any other thread every loop hands itself over to the pool and waits —
+/// a cost per loop that small problems, with dozens of loops a step, pay many times over.
+/// Wrap a whole step in it, not a single loop.
+///
+/// ```
+/// let on_worker = floe_kernel::in_pool(|| rayon::current_thread_index().is_some());
+/// assert!(on_worker);
+/// ```
+pub fn in_pool<R: Send>(f: impl FnOnce() -> R + Send) -> R {
+    rayon::scope(|_| f())
+}
+
 /// The largest particle set supported: neighbour indices are `u32` and one bit is kept free
 /// for in-place permutations.
 pub const MAX_PARTICLES: usize = (u32::MAX / 2) as usize;
