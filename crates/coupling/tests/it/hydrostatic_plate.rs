@@ -27,7 +27,9 @@ use floe_elastic::ElasticParams;
 /// Two checks:
 /// - against plate theory, the 5%: measured +3.27%. Plate theory leaves out the
 ///   shear deflection, which Timoshenko's beam puts at `4 E'/(κ G) (t/L)²` ≈ +3.4% of it
-///   here (`κ = 5/6`, plane strain); the solid's own error is the dry plate's +3.20%;
+///   here (`κ = 5/6`, plane strain) and plane-strain elasticity with fixed end faces at
+///   +2.90% (`tests/reference/hydrostatic_plate_plane_strain_fem.csv`); the solid's own
+///   error is the dry plate's +3.20%;
 /// - against the same plate without water under the column's hydrostatic load,
 ///   [`dry_plate_deflection`]: the coupling's own error, the solid's discretisation error
 ///   taken out. Measured +0.06% with the renormalised interface pressure (+0.23% damped at
