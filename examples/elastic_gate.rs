@@ -29,88 +29,25 @@ mod common;
 mod csv_stream;
 #[path = "common/plot.rs"]
 mod plot;
+#[path = "common/resume.rs"]
+mod resume;
 #[path = "common/solid.rs"]
 mod solid;
 
 use floe::coupling::Simulation;
 use floe::coupling::cases::{ElasticGate, GateSample, elastic_gate_with};
 use floe::kernel::CubicSpline;
-use floe::scenario::Checkpoint;
-use floe::scenario::checkpoint::fnv1a;
-use floe::scenario::probes::RecorderState;
 use std::path::Path;
 
 /// The columns of `tip.csv`.
 const TIP_HEADER: &str = "t,dx,dy,coupling_iterations,fluid_gate_gap,fluid_wall_gap,gate_wall_gap";
 
-/// Wall time between checkpoints (s).
-const CHECKPOINT_EVERY: f64 = 300.0;
-
-/// The rows of a `tip.csv` as numbers, one array per row in [`TIP_HEADER`]'s order.
-fn read_tip(path: &Path) -> Result<Vec<[f64; 7]>, String> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-    text.lines()
-        .skip(1)
-        .map(|line| {
-            let v: Vec<f64> = line
-                .split(',')
-                .map(str::parse)
-                .collect::<Result<_, _>>()
-                .map_err(|e| format!("{}: '{line}': {e}", path.display()))?;
-            v.try_into()
-                .map_err(|_| format!("{}: '{line}': seven numbers expected", path.display()))
-        })
-        .collect()
-}
-
 /// The checkpoint identity of a case: its parameters but for the end time.
-fn case_hash(case: &ElasticGate) -> u64 {
-    fnv1a(
-        format!(
-            "{:?}",
-            ElasticGate {
-                t_end: 0.0,
-                ..*case
-            }
-        )
-        .as_bytes(),
-    )
-}
-
-/// The checkpoint of `sim` after `rows` rows of `tip.csv`.
-fn checkpoint(case: &ElasticGate, sim: &Simulation<CubicSpline<2>, 2>, rows: u64) -> Checkpoint {
-    Checkpoint {
-        scene: "elastic_gate".into(),
-        scene_hash: case_hash(case),
-        simulation: sim.state(),
-        recorder: RecorderState {
-            rows,
-            next_probe: f64::INFINITY,
-            next_snapshot: f64::INFINITY,
-            pvd: Vec::new(),
-            energy0: None,
-            melted: 0.0,
-        },
-        next_checkpoint: f64::INFINITY,
-    }
-}
-
-/// The checkpoint in `path` if there is one, refused unless it is of `case`.
-fn load(path: &Path, case: &ElasticGate) -> Result<Option<Checkpoint>, String> {
-    if !path.exists() {
-        return Ok(None);
-    }
-    let saved = Checkpoint::read(path).map_err(|e| e.to_string())?;
-    if saved.scene != "elastic_gate" || saved.scene_hash != case_hash(case) {
-        return Err(format!(
-            "{} is the checkpoint of another run (scene '{}', other arguments than T_END): \
-             remove it or choose another OUT_DIR",
-            path.display(),
-            saved.scene
-        ));
-    }
-    Ok(Some(saved))
+fn case_identity(case: &ElasticGate) -> u64 {
+    resume::identity(&ElasticGate {
+        t_end: 0.0,
+        ..*case
+    })
 }
 
 /// The experiment's peak tip displacements read from Antoci et al.'s plots (mm; the vertical
@@ -136,7 +73,7 @@ fn plot_runs(png: &str, runs: &[String]) -> Result<(), Box<dyn std::error::Error
             .split_once('=')
             .ok_or_else(|| format!("'{run}': give LABEL=RUN_DIR"))?;
         let mut columns = [Vec::new(), Vec::new()];
-        for [t, dx, dy, ..] in read_tip(&Path::new(dir).join("tip.csv"))? {
+        for [t, dx, dy, ..] in resume::read_rows::<7>(&Path::new(dir).join("tip.csv"))? {
             t_end = t_end.max(t);
             columns[0].push((t, 1e3 * dx));
             columns[1].push((t, 1e3 * dy));
@@ -194,7 +131,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         basin,
     };
     let (tip_path, checkpoint_path) = (out.join("tip.csv"), out.join("checkpoint.bin"));
-    let resumed = load(&checkpoint_path, &case)?;
+    let resumed = resume::load(&checkpoint_path, "elastic_gate", case_identity(&case))?;
     let mut rows = resumed.as_ref().map_or(0, |c| c.recorder.rows);
     let mut tip_csv = if resumed.is_some() {
         csv_stream::CsvStream::resume(&tip_path, TIP_HEADER, rows)?
@@ -213,8 +150,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ))?;
         rows += 1;
         let done = s.t >= t_end * (1.0 - 1e-12);
-        if done || last_save.elapsed().as_secs_f64() >= CHECKPOINT_EVERY {
-            checkpoint(&case, sim, rows)
+        if done || last_save.elapsed().as_secs_f64() >= resume::EVERY {
+            resume::checkpoint("elastic_gate", case_identity(&case), sim, rows)
                 .write(&checkpoint_path)
                 .map_err(|e| e.to_string())?;
             last_save = std::time::Instant::now();
@@ -223,7 +160,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     let run = elastic_gate_with(&case, resumed.as_ref().map(|c| &c.simulation), &mut on_step)?;
     // The whole run's figures, from its whole record.
-    let tip = read_tip(&tip_path)?;
+    let tip = resume::read_rows::<7>(&tip_path)?;
     let fold =
         |k: usize, start: f64, f: fn(f64, f64) -> f64| tip.iter().map(|r| r[k]).fold(start, f);
     let (px, py) = (fold(1, 0.0, f64::max), fold(2, 0.0, f64::max));

@@ -17,19 +17,32 @@
 //! Otherwise it writes `deflection_<n>.csv` step by step as the run goes (t, mid-span
 //! deflection at the step's end and its mean over the step's solid sub-steps, interface force
 //! over the column's weight, solid sub-steps, growth of the water–plate gap at mid-span in
-//! spacings) per resolution and `summary.csv` (resolution,
+//! spacings) and `checkpoint_<n>.bin` (the whole state, every five minutes of wall time and
+//! at the end) per resolution, and `summary.csv` (resolution,
 //! relaxation, step cap, damping, mean deflection, error, the dry plate's deflection and the
 //! coupled run's difference from it, particles, steps, wall time).
 //! Without relaxation (`RELAXATION=1`) the explicit coupling blows up at 3 particles across
-//! (t ≈ 0.4 s).
+//! (t ≈ 0.4 s). Run again with the same arguments into the same `OUT_DIR`, a resolution with
+//! a checkpoint continues from it bit for bit (the figures are those of the whole
+//! `deflection_<n>.csv`); a checkpoint of other arguments is refused.
 
 mod common;
+#[path = "common/csv_stream.rs"]
+mod csv_stream;
+#[path = "common/resume.rs"]
+mod resume;
 #[path = "common/solid.rs"]
 mod solid;
 
-use std::io::Write;
+use floe::coupling::Simulation;
+use floe::coupling::cases::{
+    HydrostaticPlate, HydrostaticPlateRun, PlateSample, dry_plate_deflection,
+    hydrostatic_plate_with,
+};
+use floe::kernel::CubicSpline;
 
-use floe::coupling::cases::{HydrostaticPlate, dry_plate_deflection, hydrostatic_plate_with};
+/// The columns of `deflection_<n>.csv`.
+const HEADER: &str = "t,deflection,step_mean_deflection,force_over_weight,substeps,gap";
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let list: String = common::arg(0, "N_THICK", "3,4,6".to_string())?;
@@ -56,9 +69,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             max_dt,
             solid,
         };
-        let start = std::time::Instant::now();
-        let dry = dry_plate_deflection(&case)?;
         if t_end == 0.0 {
+            let start = std::time::Instant::now();
+            let dry = dry_plate_deflection(&case)?;
             let wall = start.elapsed().as_secs_f64();
             println!(
                 "{n_thick} across, {gradient:?} gradient, α = {hourglass}, {clamp:?} clamp: dry \
@@ -72,22 +85,65 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             ));
             continue;
         }
-        // The steps are written as they come: a long run that fails or is stopped keeps them.
+        // The steps are written as they come and the state every few minutes: a long run
+        // that fails or is stopped keeps them, and continues from its checkpoint.
         let path = out.join(format!("deflection_{n_thick}.csv"));
-        let mut csv = std::io::BufWriter::new(std::fs::File::create(&path)?);
-        writeln!(
-            csv,
-            "t,deflection,step_mean_deflection,force_over_weight,substeps,gap"
-        )?;
-        let run = hydrostatic_plate_with(&case, &mut |s| {
-            writeln!(
-                csv,
+        let checkpoint_path = out.join(format!("checkpoint_{n_thick}.bin"));
+        let identity = resume::identity(&HydrostaticPlate { t_end: 0.0, ..case });
+        let resumed = resume::load(&checkpoint_path, "hydrostatic_plate", identity)?;
+        let mut rows = resumed.as_ref().map_or(0, |c| c.recorder.rows);
+        let mut csv = match resumed {
+            Some(ref c) => {
+                println!(
+                    "{n_thick} across: continuing from the checkpoint at t = {:.5} s ({rows} rows)",
+                    c.simulation.time
+                );
+                csv_stream::CsvStream::resume(&path, HEADER, rows)?
+            }
+            None => csv_stream::CsvStream::create(&path, HEADER)?,
+        };
+        let mut last_save = std::time::Instant::now();
+        let mut on_step = |sim: &Simulation<CubicSpline<2>, 2>, s: &PlateSample| {
+            csv.row(&format!(
                 "{:.6},{:.6e},{:.6e},{:.6},{},{:.6}",
                 s.t, s.deflection, s.step_mean_deflection, s.force_over_weight, s.substeps, s.gap
+            ))?;
+            rows += 1;
+            if s.t >= t_end * (1.0 - 1e-12) || last_save.elapsed().as_secs_f64() >= resume::EVERY {
+                resume::checkpoint("hydrostatic_plate", identity, sim, rows)
+                    .write(&checkpoint_path)
+                    .map_err(|e| e.to_string())?;
+                last_save = std::time::Instant::now();
+            }
+            Ok(())
+        };
+        let run =
+            hydrostatic_plate_with(&case, resumed.as_ref().map(|c| &c.simulation), &mut on_step)?;
+        // The whole run's figures, from its whole record.
+        let samples = resume::read_rows::<6>(&path)?
+            .into_iter()
+            .map(
+                |[
+                    t,
+                    deflection,
+                    step_mean_deflection,
+                    force_over_weight,
+                    substeps,
+                    gap,
+                ]| {
+                    PlateSample {
+                        t,
+                        deflection,
+                        force_over_weight,
+                        substeps: substeps as usize,
+                        step_mean_deflection,
+                        gap,
+                    }
+                },
             )
-            .and_then(|()| csv.flush())
-            .map_err(|e| format!("cannot write {}: {e}", path.display()))
-        })?;
+            .collect();
+        let run = HydrostaticPlateRun { samples, ..run };
+        let dry = dry_plate_deflection(&case)?;
         let mean = run.mean_deflection(0.25, 0.5);
         let error = mean / theory - 1.0;
         println!(

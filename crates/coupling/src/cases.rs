@@ -662,13 +662,18 @@ struct PlateRecorder<'a> {
     weight: f64,
     integral: Arc<Mutex<DeflectionIntegral>>,
     samples: Vec<PlateSample>,
-    on_sample: &'a mut dyn FnMut(&PlateSample) -> std::result::Result<(), String>,
+    on_sample: &'a mut PlateCallback<'a>,
 }
 
-impl<K: Kernel<2>> Observer<K, 2> for PlateRecorder<'_> {
+/// What [`hydrostatic_plate_with`] hands each step's sample to, with the simulation after
+/// the step (to write the sample out, and a checkpoint of the simulation's state).
+pub type PlateCallback<'a> =
+    dyn FnMut(&Simulation<CubicSpline<2>, 2>, &PlateSample) -> std::result::Result<(), String> + 'a;
+
+impl Observer<CubicSpline<2>, 2> for PlateRecorder<'_> {
     fn observe(
         &mut self,
-        sim: &Simulation<K, 2>,
+        sim: &Simulation<CubicSpline<2>, 2>,
         report: &StepReport<2>,
     ) -> std::result::Result<(), String> {
         let x = sim.structure(0).ok_or("no plate")?.positions();
@@ -682,7 +687,7 @@ impl<K: Kernel<2>> Observer<K, 2> for PlateRecorder<'_> {
             step_mean_deflection: step.integral / step.duration,
             gap: self.gap(x, &sim.fluid().particles.position),
         };
-        (self.on_sample)(&sample)?;
+        (self.on_sample)(sim, &sample)?;
         self.samples.push(sample);
         Ok(())
     }
@@ -899,18 +904,22 @@ pub fn dry_plate_deflection(case: &HydrostaticPlate) -> Result<f64> {
 /// # Errors
 /// Scene construction errors and any step error.
 pub fn hydrostatic_plate(case: &HydrostaticPlate) -> Result<HydrostaticPlateRun> {
-    hydrostatic_plate_with(case, &mut |_| Ok(()))
+    hydrostatic_plate_with(case, None, &mut |_, _| Ok(()))
 }
 
-/// [`hydrostatic_plate`], handing each step's sample to `on_sample` as it is taken (to
-/// write it out, so that a long run that fails or is stopped keeps its steps).
+/// [`hydrostatic_plate`], continued from `resume` (a state of the same case, e.g. from a
+/// checkpoint) if given, handing each step's sample with the simulation to `on_sample` as
+/// it is taken (to write it out and checkpoint, so that a long run that fails or is stopped
+/// keeps its steps). The run's samples are those of the steps it took.
 ///
 /// # Errors
-/// As [`hydrostatic_plate`]; an error of `on_sample` stops the run
+/// As [`hydrostatic_plate`]; a `resume` state that does not fit the case
+/// ([`Simulation::restore`]); an error of `on_sample` stops the run
 /// ([`crate::Error::Observer`]).
-pub fn hydrostatic_plate_with(
+pub fn hydrostatic_plate_with<'a>(
     case: &HydrostaticPlate,
-    on_sample: &mut dyn FnMut(&PlateSample) -> std::result::Result<(), String>,
+    resume: Option<&SimulationState<2>>,
+    on_sample: &'a mut PlateCallback<'a>,
 ) -> Result<HydrostaticPlateRun> {
     let start = std::time::Instant::now();
     let (l, _, depth) = PLATE;
@@ -943,6 +952,9 @@ pub fn hydrostatic_plate_with(
         })
         .max_dt(case.max_dt)
         .build()?;
+    if let Some(state) = resume {
+        sim.restore(state)?;
+    }
     let top = (0..reference.len())
         .filter(|&i| {
             let x = reference[i];
