@@ -42,14 +42,6 @@ use std::path::Path;
 /// The columns of `tip.csv`.
 const TIP_HEADER: &str = "t,dx,dy,coupling_iterations,fluid_gate_gap,fluid_wall_gap,gate_wall_gap";
 
-/// The checkpoint identity of a case: its parameters but for the end time.
-fn case_identity(case: &ElasticGate) -> u64 {
-    resume::identity(&ElasticGate {
-        t_end: 0.0,
-        ..*case
-    })
-}
-
 /// The experiment's peak tip displacements read from Antoci et al.'s plots (mm; the vertical
 /// one the middle of its 12–15 mm) and another SPH code's at `E = 7.8 MPa`.
 const PEAKS: [(&str, f64, f64); 2] = [
@@ -130,33 +122,23 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         solid,
         basin,
     };
-    let (tip_path, checkpoint_path) = (out.join("tip.csv"), out.join("checkpoint.bin"));
-    let resumed = resume::load(&checkpoint_path, "elastic_gate", case_identity(&case))?;
-    let mut rows = resumed.as_ref().map_or(0, |c| c.recorder.rows);
-    let mut tip_csv = if resumed.is_some() {
-        csv_stream::CsvStream::resume(&tip_path, TIP_HEADER, rows)?
-    } else {
-        csv_stream::CsvStream::create(&tip_path, TIP_HEADER)?
-    };
+    let tip_path = out.join("tip.csv");
+    let identity = resume::identity(&ElasticGate { t_end: 0.0, ..case });
+    let (mut recording, resumed) = resume::Recording::open(
+        &tip_path,
+        TIP_HEADER,
+        &out.join("checkpoint.bin"),
+        "elastic_gate",
+        identity,
+        t_end,
+    )?;
     let resumed_from = resumed.as_ref().map_or(0.0, |c| c.simulation.time);
-    if resumed.is_some() {
-        println!("continuing from the checkpoint at t = {resumed_from:.5} s ({rows} rows)");
-    }
-    let mut last_save = std::time::Instant::now();
     let mut on_step = |sim: &Simulation<CubicSpline<2>, 2>, s: &GateSample| {
-        tip_csv.row(&format!(
+        let row = format!(
             "{:.6},{:.6e},{:.6e},{},{:.4},{:.4},{:.4}",
             s.t, s.dx, s.dy, s.iterations, s.gaps.fluid_solid, s.gaps.fluid_wall, s.gaps.solid_wall
-        ))?;
-        rows += 1;
-        let done = s.t >= t_end * (1.0 - 1e-12);
-        if done || last_save.elapsed().as_secs_f64() >= resume::EVERY {
-            resume::checkpoint("elastic_gate", case_identity(&case), sim, rows)
-                .write(&checkpoint_path)
-                .map_err(|e| e.to_string())?;
-            last_save = std::time::Instant::now();
-        }
-        Ok(())
+        );
+        recording.row(sim, s.t, &row)
     };
     let run = elastic_gate_with(&case, resumed.as_ref().map(|c| &c.simulation), &mut on_step)?;
     // The whole run's figures, from its whole record.

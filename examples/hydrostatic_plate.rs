@@ -88,34 +88,21 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         // The steps are written as they come and the state every few minutes: a long run
         // that fails or is stopped keeps them, and continues from its checkpoint.
         let path = out.join(format!("deflection_{n_thick}.csv"));
-        let checkpoint_path = out.join(format!("checkpoint_{n_thick}.bin"));
         let identity = resume::identity(&HydrostaticPlate { t_end: 0.0, ..case });
-        let resumed = resume::load(&checkpoint_path, "hydrostatic_plate", identity)?;
-        let mut rows = resumed.as_ref().map_or(0, |c| c.recorder.rows);
-        let mut csv = match resumed {
-            Some(ref c) => {
-                println!(
-                    "{n_thick} across: continuing from the checkpoint at t = {:.5} s ({rows} rows)",
-                    c.simulation.time
-                );
-                csv_stream::CsvStream::resume(&path, HEADER, rows)?
-            }
-            None => csv_stream::CsvStream::create(&path, HEADER)?,
-        };
-        let mut last_save = std::time::Instant::now();
+        let (mut recording, resumed) = resume::Recording::open(
+            &path,
+            HEADER,
+            &out.join(format!("checkpoint_{n_thick}.bin")),
+            "hydrostatic_plate",
+            identity,
+            t_end,
+        )?;
         let mut on_step = |sim: &Simulation<CubicSpline<2>, 2>, s: &PlateSample| {
-            csv.row(&format!(
+            let row = format!(
                 "{:.6},{:.6e},{:.6e},{:.6},{},{:.6}",
                 s.t, s.deflection, s.step_mean_deflection, s.force_over_weight, s.substeps, s.gap
-            ))?;
-            rows += 1;
-            if s.t >= t_end * (1.0 - 1e-12) || last_save.elapsed().as_secs_f64() >= resume::EVERY {
-                resume::checkpoint("hydrostatic_plate", identity, sim, rows)
-                    .write(&checkpoint_path)
-                    .map_err(|e| e.to_string())?;
-                last_save = std::time::Instant::now();
-            }
-            Ok(())
+            );
+            recording.row(sim, s.t, &row)
         };
         let run =
             hydrostatic_plate_with(&case, resumed.as_ref().map(|c| &c.simulation), &mut on_step)?;
