@@ -50,7 +50,7 @@
 //! largest `Σ_b |g_ab|` of the linear gradient to its own).
 
 use crate::gradient::{
-    Basis, GradientOrder, HourglassInput, MAX_BASIS, QuadraticFit, QuadraticHourglass,
+    Basis, BodyInput, GradientOrder, MAX_BASIS, QuadraticFit, QuadraticTerms, StressOutput,
 };
 use crate::state::{check_lengths, wrong_kind};
 use crate::{ConstitutiveModel, ElasticState, Error, Motion, Result, Structure, StructureState};
@@ -274,8 +274,8 @@ pub struct ElasticBody<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> {
     face_c: Vec<Basis>,
     /// Per particle: `Σ_f X_f c_af` by basis column.
     face_xc: Vec<[Vector<D>; MAX_BASIS]>,
-    /// The quadratic gradient's hourglass control (empty for the linear gradient).
-    quad_hourglass: QuadraticHourglass<D>,
+    /// The quadratic gradient's coefficients and force terms (empty for the linear gradient).
+    quadratic: QuadraticTerms<D>,
     /// The sub-step's factor on `C h / c_s`: the largest `Σ_b |g_ab|` of the linear gradient
     /// over that of the gradient in use (1 for the linear gradient).
     step_scale: f64,
@@ -386,7 +386,7 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
             pair_stress: vec![Matrix::zeros(); n],
             hourglass_energy: vec![0.0; n],
             step_scale: 1.0,
-            quad_hourglass: QuadraticHourglass::default(),
+            quadratic: QuadraticTerms::default(),
             passive: vec![false; n],
             face_c: vec![[0.0; MAX_BASIS]; n],
             face_xc: vec![[Vector::zeros(); MAX_BASIS]; n],
@@ -708,7 +708,7 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
             }
             c
         };
-        self.quad_hourglass.clear_pairs();
+        self.quadratic.clear_pairs();
         let (mut largest_linear, mut largest) = (0.0_f64, 0.0_f64);
         for a in 0..n {
             let mut moment = Matrix::<D>::zeros();
@@ -734,7 +734,7 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
                     };
                     self.g_ab[k] = Vector::<D>::from_fn(|i, _| c_ab[i] / h);
                     self.g_ba[k] = Vector::<D>::from_fn(|i, _| c_ba[i] / h);
-                    self.quad_hourglass.push_pair(&-r_ab, h, c_ab, c_ba);
+                    self.quadratic.push_pair(c_ab, c_ba);
                 }
                 sum_linear += linear.norm();
                 sum += self.g_ab[k].norm();
@@ -758,8 +758,8 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
             largest = largest.max(sum);
         }
         if quadratic {
-            self.quad_hourglass
-                .index_reverse(&self.offsets, &self.neighbours);
+            self.quadratic
+                .finish(&self.offsets, &self.neighbours, &self.face_c);
         }
         self.step_scale = if largest > largest_linear {
             largest_linear / largest
@@ -815,18 +815,159 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
         let tau = self.params.kelvin_voigt * self.kernel.h() / self.sound_speed;
         let kappa = 0.5 * self.params.hourglass * self.model.material().youngs_modulus;
         let (lambda, mu) = (self.lambda, self.mu);
-        let (offsets, nbr, g_ab) = (&self.offsets, &self.neighbours, &self.g_ab);
-        let (hw, pair_x, moment) = (&self.hourglass_weight, &self.pair_x, &self.hourglass_moment);
-        let (x, v) = (&self.position, &self.velocity);
-        let detached = &self.passive;
-        let (face_c, face_xc) = (&self.face_c, &self.face_xc);
-        let h = self.kernel.h();
         let model = &self.model;
-        let volume0 = &self.volume0;
+        let h = self.kernel.h();
         let quadratic = self.params.gradient == GradientOrder::Quadratic;
+        let parallel = self.len() >= PARALLEL_MIN;
 
-        // Deformation gradient, stress, current volume, the stress-like `T_a = V⁰_a P_a + Q_a`
-        // and the hourglass energy; the first bad particle is reported.
+        // The first Piola–Kirchhoff stress with the Kelvin–Voigt term, and det F; an inverted
+        // or non-finite particle is an error.
+        let stress = |a: usize, f: &Matrix<D>, fdot: &Matrix<D>| {
+            let det = linalg::determinant(f);
+            if det <= 0.0 {
+                return Err(Error::InvertedElement {
+                    time,
+                    particle: a,
+                    det,
+                    f: f.iter().copied().collect(),
+                });
+            }
+            let mut p = model.first_piola(f);
+            if tau > 0.0 {
+                let ft_fdot = f.transpose() * fdot;
+                let edot = (ft_fdot + ft_fdot.transpose()) * 0.5;
+                let sv =
+                    (Matrix::<D>::identity() * (lambda * edot.trace()) + edot * (2.0 * mu)) * tau;
+                p += f * sv;
+            }
+            if !p.iter().all(|c| c.is_finite()) {
+                return Err(Error::NonFinite {
+                    time,
+                    what: "stress",
+                    particle: a,
+                    value: p.iter().copied().collect(),
+                });
+            }
+            Ok((p, det))
+        };
+        let input = BodyInput {
+            offsets: &self.offsets,
+            neighbours: &self.neighbours,
+            weight: &self.hourglass_weight,
+            pair_x: &self.pair_x,
+            x: &self.position,
+            v: &self.velocity,
+            volume0: &self.volume0,
+            passive: &self.passive,
+            face_xc: &self.face_xc,
+            face_c: &self.face_c,
+            h,
+            kappa,
+            rate: tau > 0.0,
+        };
+        let out = StressOutput {
+            defgrad: &mut self.defgrad,
+            stress: &mut self.stress,
+            volume: &mut self.volume,
+            pair_stress: &mut self.pair_stress,
+            energy: &mut self.hourglass_energy,
+        };
+        let bad = if quadratic {
+            self.quadratic
+                .evaluate(&input, out, stress, CHUNK, parallel)
+        } else {
+            Self::linear_stress(
+                &input,
+                &self.g_ab,
+                &self.hourglass_moment,
+                out,
+                &stress,
+                parallel,
+            )
+        };
+        if let Some(e) = bad {
+            self.forces_valid = false;
+            return Err(e);
+        }
+
+        // Accelerations: m_a a_a = Σ_b (T_a g_ab − T_b g_ba) − κ Σ_b w_ab ([a] ε^a_ab +
+        // [b] ε^b_ab) + m_a g + f_a^ext, with ε^c_ab = F_c X_ab − x_ab and [c] = 1 unless c
+        // is detached; for the quadratic gradient [`QuadraticTerms::force`] gives the first
+        // two terms.
+        let quadratic_terms = &self.quadratic;
+        let (offsets, nbr, g_ab, g_ba) = (&self.offsets, &self.neighbours, &self.g_ab, &self.g_ba);
+        let (hw, pair_x, x, detached) = (
+            &self.hourglass_weight,
+            &self.pair_x,
+            &self.position,
+            &self.passive,
+        );
+        let (defgrad, pair_stress) = (&self.defgrad, &self.pair_stress);
+        let (mass, external) = (&self.mass, &self.external);
+        let gravity = self.params.gravity;
+        let pass2 = |(c, acc): (usize, &mut [Vector<D>])| {
+            for (l, out) in acc.iter_mut().enumerate() {
+                let a = c * CHUNK + l;
+                let f = if quadratic {
+                    quadratic_terms.force(&input, a)
+                } else {
+                    let ta = pair_stress[a];
+                    let mut f = Vector::<D>::zeros();
+                    for k in offsets[a]..offsets[a + 1] {
+                        let b = nbr[k] as usize;
+                        f += ta * g_ab[k] - pair_stress[b] * g_ba[k];
+                        if kappa > 0.0 {
+                            let big_x = pair_x[k];
+                            let xab = x[b] - x[a];
+                            let mut eps = Vector::<D>::zeros();
+                            if !detached[a] {
+                                eps += defgrad[a] * big_x - xab;
+                            }
+                            if !detached[b] {
+                                eps += defgrad[b] * big_x - xab;
+                            }
+                            f -= eps * (kappa * hw[k]);
+                        }
+                    }
+                    f
+                };
+                *out = (f + external[a]) / mass[a] + gravity;
+            }
+        };
+        if parallel {
+            self.acceleration
+                .par_chunks_mut(CHUNK)
+                .enumerate()
+                .for_each(pass2);
+        } else {
+            self.acceleration
+                .chunks_mut(CHUNK)
+                .enumerate()
+                .for_each(pass2);
+        }
+        self.forces_valid = true;
+        Ok(())
+    }
+
+    /// The linear gradient's deformation gradient, stress (from `stress`), current volume,
+    /// the stress-like `T_a = V⁰_a P_a + Q_a` and the hourglass energy of every particle
+    /// into `out`; the first bad particle is reported.
+    fn linear_stress<S>(
+        input: &BodyInput<'_, D>,
+        g_ab: &[Vector<D>],
+        moment: &[Matrix<D>],
+        out: StressOutput<'_, D>,
+        stress: &S,
+        parallel: bool,
+    ) -> Option<Error>
+    where
+        S: Fn(usize, &Matrix<D>, &Matrix<D>) -> Result<(Matrix<D>, f64)> + Sync,
+    {
+        let (offsets, nbr) = (input.offsets, input.neighbours);
+        let (hw, pair_x) = (input.weight, input.pair_x);
+        let (x, v) = (input.x, input.v);
+        let (detached, volume0) = (input.passive, input.volume0);
+        let (kappa, rate) = (input.kappa, input.rate);
         let pass1 = |c: usize,
                      fs: &mut [Matrix<D>],
                      ps: &mut [Matrix<D>],
@@ -844,61 +985,30 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
                     vols[l] = volume0[a];
                     continue;
                 }
-                // The clamp face's fixed samples: Σ_f (X_f − x_a) ⊗ g_af (zero without).
-                let mut f = Matrix::<D>::zeros();
-                let mut fdot = Matrix::<D>::zeros();
-                if quadratic {
-                    for j in 0..D {
-                        let col = (face_xc[a][j] - x[a] * face_c[a][j]) / h;
-                        f.set_column(j, &col);
-                        fdot.set_column(j, &(-v[a] * (face_c[a][j] / h)));
-                    }
-                }
                 // Hourglass sums C_a = Σ_b w_ab x_ab ⊗ X_ab and s_a = Σ_b w_ab |x_ab|².
+                let (mut f, mut fdot) = (Matrix::<D>::zeros(), Matrix::<D>::zeros());
                 let mut c_hg = Matrix::<D>::zeros();
                 let mut s_hg = 0.0;
                 for k in offsets[a]..offsets[a + 1] {
                     let b = nbr[k] as usize;
                     let dx = x[b] - x[a];
                     f += dx * g_ab[k].transpose();
-                    if tau > 0.0 {
+                    if rate {
                         fdot += (v[b] - v[a]) * g_ab[k].transpose();
                     }
-                    if kappa > 0.0 && !quadratic {
+                    if kappa > 0.0 {
                         c_hg += dx * (pair_x[k] * hw[k]).transpose();
                         s_hg += hw[k] * dx.norm_squared();
                     }
                 }
-                let det = linalg::determinant(&f);
-                if det <= 0.0 {
-                    return Some(Error::InvertedElement {
-                        time,
-                        particle: a,
-                        det,
-                        f: f.iter().copied().collect(),
-                    });
-                }
-                let mut p = model.first_piola(&f);
-                if tau > 0.0 {
-                    let ft_fdot = f.transpose() * fdot;
-                    let edot = (ft_fdot + ft_fdot.transpose()) * 0.5;
-                    let sv = (Matrix::<D>::identity() * (lambda * edot.trace())
-                        + edot * (2.0 * mu))
-                        * tau;
-                    p += f * sv;
-                }
-                if !p.iter().all(|c| c.is_finite()) {
-                    return Some(Error::NonFinite {
-                        time,
-                        what: "stress",
-                        particle: a,
-                        value: p.iter().copied().collect(),
-                    });
-                }
+                let (p, det) = match stress(a, &f, &fdot) {
+                    Ok(pd) => pd,
+                    Err(e) => return Some(e),
+                };
                 // Hourglass: Q_a = κ Σ_b w_ab ε_ab ⊗ X_ab = κ (F_a B_a − C_a) and the
                 // energy ½ κ Σ_b w_ab |ε_ab|² = ½ κ (F:(F B) − 2 F:C + s).
                 let (mut q, mut e) = (Matrix::<D>::zeros(), 0.0);
-                if kappa > 0.0 && !quadratic {
+                if kappa > 0.0 {
                     let fb = f * moment[a];
                     q = fb - c_hg;
                     e = (f.dot(&fb) - 2.0 * f.dot(&c_hg) + s_hg).max(0.0);
@@ -911,103 +1021,29 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
             }
             None
         };
-        let bad = if self.len() >= PARALLEL_MIN {
-            self.defgrad
+        if parallel {
+            out.defgrad
                 .par_chunks_mut(CHUNK)
-                .zip(self.stress.par_chunks_mut(CHUNK))
-                .zip(self.volume.par_chunks_mut(CHUNK))
-                .zip(self.pair_stress.par_chunks_mut(CHUNK))
-                .zip(self.hourglass_energy.par_chunks_mut(CHUNK))
+                .zip(out.stress.par_chunks_mut(CHUNK))
+                .zip(out.volume.par_chunks_mut(CHUNK))
+                .zip(out.pair_stress.par_chunks_mut(CHUNK))
+                .zip(out.energy.par_chunks_mut(CHUNK))
                 .enumerate()
                 .map(|(c, ((((fs, ps), vols), ts), es))| pass1(c, fs, ps, vols, ts, es))
                 .find_first(|e| e.is_some())
                 .flatten()
         } else {
-            self.defgrad
+            out.defgrad
                 .chunks_mut(CHUNK)
-                .zip(self.stress.chunks_mut(CHUNK))
-                .zip(self.volume.chunks_mut(CHUNK))
-                .zip(self.pair_stress.chunks_mut(CHUNK))
-                .zip(self.hourglass_energy.chunks_mut(CHUNK))
+                .zip(out.stress.chunks_mut(CHUNK))
+                .zip(out.volume.chunks_mut(CHUNK))
+                .zip(out.pair_stress.chunks_mut(CHUNK))
+                .zip(out.energy.chunks_mut(CHUNK))
                 .enumerate()
                 .map(|(c, ((((fs, ps), vols), ts), es))| pass1(c, fs, ps, vols, ts, es))
                 .find(|e| e.is_some())
                 .flatten()
-        };
-        if let Some(e) = bad {
-            self.forces_valid = false;
-            return Err(e);
         }
-        let input = HourglassInput {
-            offsets: &self.offsets,
-            neighbours: &self.neighbours,
-            weight: &self.hourglass_weight,
-            x: &self.position,
-            detached: &self.passive,
-            face_c: &self.face_c,
-            face_xc: &self.face_xc,
-            kappa,
-        };
-        if quadratic && kappa > 0.0 {
-            let parallel = self.position.len() >= PARALLEL_MIN;
-            self.quad_hourglass
-                .evaluate(&input, &mut self.hourglass_energy, CHUNK, parallel);
-        }
-        let quad_hourglass = &self.quad_hourglass;
-
-        // Accelerations: m_a a_a = Σ_b (T_a g_ab − T_b g_ba) + hourglass pair terms
-        // − κ Σ_b w_ab ([a] ε^a_ab + [b] ε^b_ab) + m_a g + f_a^ext, with
-        // ε^c_ab = F_c X_ab − x_ab and [c] = 1 unless c is detached.
-        let g_ba = &self.g_ba;
-        let (defgrad, pair_stress) = (&self.defgrad, &self.pair_stress);
-        let (mass, external) = (&self.mass, &self.external);
-        let gravity = self.params.gravity;
-        let pass2 = |(c, acc): (usize, &mut [Vector<D>])| {
-            for (l, out) in acc.iter_mut().enumerate() {
-                let a = c * CHUNK + l;
-                let ta = pair_stress[a];
-                let mut f = Vector::<D>::zeros();
-                if quadratic {
-                    let s_a = Vector::<D>::from_fn(|i, _| face_c[a][i] / h);
-                    f += ta * s_a;
-                    if kappa > 0.0 {
-                        f += quad_hourglass.face_force(&input, a);
-                    }
-                }
-                for k in offsets[a]..offsets[a + 1] {
-                    let b = nbr[k] as usize;
-                    f += ta * g_ab[k] - pair_stress[b] * g_ba[k];
-                    if kappa > 0.0 && quadratic {
-                        f += quad_hourglass.pair_force(&input, a, k);
-                    } else if kappa > 0.0 {
-                        let big_x = pair_x[k];
-                        let xab = x[b] - x[a];
-                        let mut eps = Vector::<D>::zeros();
-                        if !detached[a] {
-                            eps += defgrad[a] * big_x - xab;
-                        }
-                        if !detached[b] {
-                            eps += defgrad[b] * big_x - xab;
-                        }
-                        f -= eps * (kappa * hw[k]);
-                    }
-                }
-                *out = (f + external[a]) / mass[a] + gravity;
-            }
-        };
-        if self.len() >= PARALLEL_MIN {
-            self.acceleration
-                .par_chunks_mut(CHUNK)
-                .enumerate()
-                .for_each(pass2);
-        } else {
-            self.acceleration
-                .chunks_mut(CHUNK)
-                .enumerate()
-                .for_each(pass2);
-        }
-        self.forces_valid = true;
-        Ok(())
     }
 
     /// One kick–drift–kick sub-step of length `h`.

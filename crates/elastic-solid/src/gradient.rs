@@ -24,7 +24,8 @@
 //! ([`ClampModel::Face`](crate::ClampModel::Face)): the particles in front of it fit over
 //! fixed samples on the face, `F_a = Σ_b x_ab ⊗ g_ab + Σ_f (X_f − x_a) ⊗ g_af`.
 
-use floe_kernel::{Kernel, Vector};
+use crate::Error;
+use floe_kernel::{Kernel, Matrix, Vector};
 use nalgebra::{DMatrix, DVector};
 use rayon::prelude::*;
 
@@ -151,215 +152,315 @@ impl QuadraticFit {
     }
 }
 
-/// The hourglass control of the quadratic gradient: the residual of the quadratic
-/// prediction of each neighbour, `ε_ab = G_a m(X_ab) − x_ab` with the fitted coefficients
-/// `G_a = Σ_b x_ab ⊗ c_ab` (`D × (D + D(D+1)/2)`; its linear part is `h F_a`), is penalised
-/// by the energy `Ψ_HG = ½ κ Σ_a Σ_b w_ab |ε_ab|²`. `ε` vanishes for every quadratic motion,
-/// bending included, where the linear control's `F_a X_ab − x_ab` does not. The force is
-/// its exact gradient, per pair `R_a c_ab − R_b c_ba − κ w_ab (ε_ab − ε_ba)` with
-/// `R_a = κ Σ_b w_ab ε_ab ⊗ m(X_ab)`, so the system stays Hamiltonian.
+/// The quadratic gradient's stress and hourglass forces, evaluated together.
 ///
-/// The basis values `m(X_ab)` are kept per pair entry (the reference does not move) and the
-/// residuals `ε_ab` of [`evaluate`](Self::evaluate) are kept for the force, which reads
-/// `ε_ba` at the reverse entry `b → a`.
+/// Hourglass control: the residual of the quadratic prediction of each neighbour,
+/// `ε_ab = G_a m(X_ab) − x_ab` with the fitted coefficients
+/// `G_a = Σ_b x_ab ⊗ c_ab + Σ_f (X_f − x_a) ⊗ c_af` (`D × (D + D(D+1)/2)`; its linear part is
+/// `h F_a`), is penalised by the energy `Ψ_HG = ½ κ Σ_a Σ_b w_ab |ε_ab|²`. `ε` vanishes for
+/// every quadratic motion, bending included, where the linear control's `F_a X_ab − x_ab`
+/// does not. Its exact gradient is, per pair, `R_a c_ab − R_b c_ba − κ w_ab (ε_ab − ε_ba)`
+/// with `R_a = κ Σ_b w_ab ε_ab ⊗ m(X_ab)`, plus `R_a Σ_f c_af` through the clamp face, so
+/// the system stays Hamiltonian.
+///
+/// The stress term `Σ_b (T_a g_ab − T_b g_ba)` (`T_a = V⁰_a P_a`, `g_ab = c_ab,1..D / h`) has
+/// the same form, so both are one matrix per particle, `Z_a = [T_a / h, 0] + R_a`, and the
+/// force is
+/// `m_a a_a = Z_a s_a − Σ_b Z_b c_ba + κ Σ_b w_ab (ε_ba − ε_ab)`, `s_a = Σ_b c_ab + Σ_f c_af`
+/// (a reference constant). The residuals `ε_ab` of [`evaluate`](Self::evaluate) are kept for
+/// the force, which reads `ε_ba` at the reverse entry `b → a`.
 #[derive(Debug, Clone, Default)]
-pub(crate) struct QuadraticHourglass<const D: usize> {
+pub(crate) struct QuadraticTerms<const D: usize> {
     /// `c_ab` per pair entry `a → b` (for a particle without a quadratic fit:
     /// `(h g_ab, 0)`, which makes its residual the linear one).
-    pub(crate) c_ab: Vec<Basis>,
+    c_ab: Vec<Basis>,
     /// `c_ba` per pair entry `a → b`: `b`'s coefficient of `a`.
-    pub(crate) c_ba: Vec<Basis>,
-    /// `m(X_ab)` per pair entry.
-    m_ab: Vec<Basis>,
+    c_ba: Vec<Basis>,
     /// Per pair entry `a → b`: the index of the entry `b → a`.
     reverse: Vec<usize>,
-    /// `ε_ab` per pair entry (zero where `a` is detached), from the last evaluation.
+    /// `s_a = Σ_b c_ab + Σ_f c_af` per particle.
+    sum_c: Vec<Basis>,
+    /// `ε_ab` per pair entry (zero where `a` is passive), from the last evaluation.
     eps: Vec<Vector<D>>,
-    /// `G_a` per particle.
-    g: Vec<Columns<D>>,
-    /// `R_a` per particle.
-    r: Vec<Columns<D>>,
+    /// `Z_a` per particle, from the last evaluation.
+    z: Vec<Columns<D>>,
 }
 
-/// What [`QuadraticHourglass`] reads of the body.
-pub(crate) struct HourglassInput<'a, const D: usize> {
+/// What the force evaluation reads of the body ([`QuadraticTerms`] and the linear
+/// gradient's stress pass).
+pub(crate) struct BodyInput<'a, const D: usize> {
     pub(crate) offsets: &'a [usize],
     pub(crate) neighbours: &'a [u32],
     /// `w_ab` per pair entry.
     pub(crate) weight: &'a [f64],
+    /// `X_ab` per pair entry.
+    pub(crate) pair_x: &'a [Vector<D>],
     pub(crate) x: &'a [Vector<D>],
-    pub(crate) detached: &'a [bool],
-    /// Per particle: `Σ_f c_af` over its fixed (clamp-face) samples.
-    pub(crate) face_c: &'a [Basis],
+    pub(crate) v: &'a [Vector<D>],
+    pub(crate) volume0: &'a [f64],
+    /// Per particle: carries no stress.
+    pub(crate) passive: &'a [bool],
     /// Per particle: `Σ_f X_f c_af` by basis column.
     pub(crate) face_xc: &'a [Columns<D>],
+    /// Per particle: `Σ_f c_af` over its fixed (clamp-face) samples.
+    pub(crate) face_c: &'a [Basis],
+    pub(crate) h: f64,
     pub(crate) kappa: f64,
+    /// Whether the stress needs the rate `Ḟ` (Kelvin–Voigt damping on).
+    pub(crate) rate: bool,
 }
 
-impl<const D: usize> QuadraticHourglass<D> {
+/// The per-particle results of the stress pass ([`QuadraticTerms::evaluate`] or the linear
+/// gradient's): the body's arrays.
+pub(crate) struct StressOutput<'a, const D: usize> {
+    /// `F_a`.
+    pub(crate) defgrad: &'a mut [Matrix<D>],
+    /// `P_a`.
+    pub(crate) stress: &'a mut [Matrix<D>],
+    /// `V_a = V⁰_a det F_a`.
+    pub(crate) volume: &'a mut [f64],
+    /// `T_a = V⁰_a P_a`.
+    pub(crate) pair_stress: &'a mut [Matrix<D>],
+    /// The hourglass energy `½ κ Σ_b w_ab |ε_ab|²`.
+    pub(crate) energy: &'a mut [f64],
+}
+
+/// A chunk of [`QuadraticTerms::evaluate`]'s work: its first particle, its slice of the
+/// output, of `Z` and of the pair entries' `ε`.
+type Task<'s, const D: usize> = (
+    usize,
+    StressOutput<'s, D>,
+    &'s mut [Columns<D>],
+    &'s mut [Vector<D>],
+);
+
+/// One particle's slots in [`StressOutput`] and in the terms' own arrays.
+struct Slot<'s, const D: usize> {
+    defgrad: &'s mut Matrix<D>,
+    stress: &'s mut Matrix<D>,
+    volume: &'s mut f64,
+    pair_stress: &'s mut Matrix<D>,
+    energy: &'s mut f64,
+    z: &'s mut Columns<D>,
+    /// `ε_ab` of the particle's pair entries.
+    eps: &'s mut [Vector<D>],
+}
+
+impl<const D: usize> QuadraticTerms<D> {
     /// Clears the per-pair coefficients before the body refills them with
     /// [`push_pair`](Self::push_pair).
     pub(crate) fn clear_pairs(&mut self) {
         self.c_ab.clear();
         self.c_ba.clear();
-        self.m_ab.clear();
     }
 
-    /// Appends the pair entry `a → b` with reference separation `X_ab` and coefficients
-    /// `c_ab`, `c_ba`; `h` is the kernel's.
-    pub(crate) fn push_pair(&mut self, x_ab: &Vector<D>, h: f64, c_ab: Basis, c_ba: Basis) {
-        self.m_ab.push(basis(x_ab, h));
+    /// Appends the pair entry `a → b` with coefficients `c_ab`, `c_ba`.
+    pub(crate) fn push_pair(&mut self, c_ab: Basis, c_ba: Basis) {
         self.c_ab.push(c_ab);
         self.c_ba.push(c_ba);
     }
 
-    /// Indexes the reverse of every pair entry of the (symmetric) CSR neighbour list.
+    /// After the last [`push_pair`](Self::push_pair): indexes the reverse of every pair entry
+    /// of the (symmetric) CSR neighbour list and sums `s_a` with the face coefficients
+    /// `face_c`.
     ///
     /// # Panics
     /// If the list is not symmetric; the body's reference lists always are.
-    pub(crate) fn index_reverse(&mut self, offsets: &[usize], neighbours: &[u32]) {
+    pub(crate) fn finish(&mut self, offsets: &[usize], neighbours: &[u32], face_c: &[Basis]) {
         self.reverse.clear();
+        self.sum_c.clear();
         for a in 0..offsets.len() - 1 {
-            for &b in &neighbours[offsets[a]..offsets[a + 1]] {
-                let b = b as usize;
+            let mut sum = face_c[a];
+            for k in offsets[a]..offsets[a + 1] {
+                let b = neighbours[k] as usize;
                 let back = neighbours[offsets[b]..offsets[b + 1]]
                     .iter()
                     .position(|&c| c as usize == a)
                     .expect("reference neighbour lists are symmetric");
                 self.reverse.push(offsets[b] + back);
+                for (s, c) in sum.iter_mut().zip(&self.c_ab[k]) {
+                    *s += c;
+                }
             }
+            self.sum_c.push(sum);
         }
     }
 
-    /// `G_a`, `R_a` and the energy `½ κ Σ_b w_ab |ε_ab|²` of particle `a` (all zero if
-    /// detached), its residuals `ε_ab` into `eps` (its pair entries).
-    fn particle(
+    /// Everything of particle `a` into `out`: `G_a` and `Ḟ_a` in one pass over its pairs,
+    /// `F_a = G_a,1..D / h`, the stress `P_a` and `det F_a` from `stress`, then the residuals
+    /// `ε_ab`, `Z_a` and the hourglass energy (all zero, `F_a = I`, if passive).
+    fn particle<S>(
         c_ab: &[Basis],
-        m_ab: &[Basis],
-        input: &HourglassInput<'_, D>,
+        input: &BodyInput<'_, D>,
+        stress: &S,
         a: usize,
-        eps: &mut [Vector<D>],
-    ) -> (Columns<D>, Columns<D>, f64) {
-        let (mut g, mut r, mut e) = (
-            [Vector::zeros(); MAX_BASIS],
-            [Vector::zeros(); MAX_BASIS],
-            0.0,
-        );
-        if input.detached[a] {
-            eps.fill(Vector::zeros());
-            return (g, r, e);
+        out: Slot<'_, D>,
+    ) -> Option<Error>
+    where
+        S: Fn(usize, &Matrix<D>, &Matrix<D>) -> Result<(Matrix<D>, f64), Error>,
+    {
+        let z = out.z;
+        *z = [Vector::zeros(); MAX_BASIS];
+        if input.passive[a] {
+            out.eps.fill(Vector::zeros());
+            *out.defgrad = Matrix::identity();
+            *out.stress = Matrix::zeros();
+            *out.pair_stress = Matrix::zeros();
+            *out.energy = 0.0;
+            *out.volume = input.volume0[a];
+            return None;
         }
         let nb = basis_len(D);
         let range = input.offsets[a]..input.offsets[a + 1];
-        for ((g, xc), c) in g
+        let (xa, va) = (input.x[a], input.v[a]);
+        let mut g = [Vector::zeros(); MAX_BASIS];
+        let mut g_dot = [Vector::zeros(); D];
+        for (j, (g, (xc, c))) in g
             .iter_mut()
-            .zip(&input.face_xc[a])
-            .zip(&input.face_c[a])
+            .zip(input.face_xc[a].iter().zip(&input.face_c[a]))
             .take(nb)
+            .enumerate()
         {
-            *g = xc - input.x[a] * *c;
+            *g = xc - xa * *c;
+            if j < D {
+                g_dot[j] = -va * *c;
+            }
         }
         for k in range.clone() {
-            let dx = input.x[input.neighbours[k] as usize] - input.x[a];
-            for (g, c) in g.iter_mut().zip(&c_ab[k]).take(nb) {
+            let b = input.neighbours[k] as usize;
+            let (dx, c) = (input.x[b] - xa, &c_ab[k]);
+            for (g, c) in g.iter_mut().zip(c).take(nb) {
                 *g += dx * *c;
             }
-        }
-        for (k, out) in range.zip(eps) {
-            let dx = input.x[input.neighbours[k] as usize] - input.x[a];
-            let m = &m_ab[k];
-            let eps = (0..nb).fold(-dx, |p, j| p + g[j] * m[j]);
-            let w = input.weight[k];
-            e += w * eps.norm_squared();
-            for (r, m) in r.iter_mut().zip(m).take(nb) {
-                *r += eps * (input.kappa * w * m);
+            if input.rate {
+                let dv = input.v[b] - va;
+                for (g, c) in g_dot.iter_mut().zip(c) {
+                    *g += dv * *c;
+                }
             }
-            *out = eps;
         }
-        (g, r, 0.5 * input.kappa * e)
+        let f = Matrix::<D>::from_fn(|i, j| g[j][i] / input.h);
+        let f_dot = Matrix::<D>::from_fn(|i, j| g_dot[j][i] / input.h);
+        let (p, det) = match stress(a, &f, &f_dot) {
+            Ok(pd) => pd,
+            Err(e) => return Some(e),
+        };
+        let t = p * input.volume0[a];
+        let mut e = 0.0;
+        if input.kappa > 0.0 {
+            for (k, out) in range.zip(out.eps.iter_mut()) {
+                let dx = input.x[input.neighbours[k] as usize] - xa;
+                let m = basis(&input.pair_x[k], input.h);
+                let eps = (0..nb).fold(-dx, |p, j| p + g[j] * m[j]);
+                let w = input.weight[k];
+                e += w * eps.norm_squared();
+                for (z, m) in z.iter_mut().zip(&m).take(nb) {
+                    *z += eps * (input.kappa * w * m);
+                }
+                *out = eps;
+            }
+        } else {
+            out.eps.fill(Vector::zeros());
+        }
+        for (j, z) in z.iter_mut().enumerate().take(D) {
+            *z += t.column(j) / input.h;
+        }
+        *out.defgrad = f;
+        *out.stress = p;
+        *out.pair_stress = t;
+        *out.volume = input.volume0[a] * det;
+        *out.energy = 0.5 * input.kappa * e;
+        None
     }
 
-    /// `G_a`, `R_a`, `ε_ab` of every particle and its hourglass energy into `energy`; in
-    /// parallel (by chunks of `chunk` particles) when `parallel`.
-    pub(crate) fn evaluate(
+    /// [`particle`](Self::particle) for every particle, in parallel (by chunks of `chunk`
+    /// particles) when `parallel`; the first error met is returned.
+    pub(crate) fn evaluate<S>(
         &mut self,
-        input: &HourglassInput<'_, D>,
-        energy: &mut [f64],
+        input: &BodyInput<'_, D>,
+        out: StressOutput<'_, D>,
+        stress: S,
         chunk: usize,
         parallel: bool,
-    ) {
+    ) -> Option<Error>
+    where
+        S: Fn(usize, &Matrix<D>, &Matrix<D>) -> Result<(Matrix<D>, f64), Error> + Sync,
+    {
         let n = input.x.len();
-        let zero = [Vector::zeros(); MAX_BASIS];
-        self.g.resize(n, zero);
-        self.r.resize(n, zero);
+        self.z.resize(n, [Vector::zeros(); MAX_BASIS]);
         self.eps.resize(input.neighbours.len(), Vector::zeros());
         // One task per chunk of particles, with the contiguous run of its pair entries.
         let mut rest = self.eps.as_mut_slice();
         let mut tasks = Vec::with_capacity(n.div_ceil(chunk));
-        for (c, ((g, r), e)) in self
-            .g
+        let chunks = out
+            .defgrad
             .chunks_mut(chunk)
-            .zip(self.r.chunks_mut(chunk))
-            .zip(energy.chunks_mut(chunk))
-            .enumerate()
-        {
+            .zip(out.stress.chunks_mut(chunk))
+            .zip(out.volume.chunks_mut(chunk))
+            .zip(out.pair_stress.chunks_mut(chunk))
+            .zip(out.energy.chunks_mut(chunk))
+            .zip(self.z.chunks_mut(chunk));
+        for (c, (((((defgrad, stress), volume), pair_stress), energy), z)) in chunks.enumerate() {
             let start = c * chunk;
-            let pairs = input.offsets[start + g.len()] - input.offsets[start];
+            let pairs = input.offsets[start + z.len()] - input.offsets[start];
             let (eps, tail) = rest.split_at_mut(pairs);
             rest = tail;
-            tasks.push((start, g, r, e, eps));
+            let out = StressOutput {
+                defgrad,
+                stress,
+                volume,
+                pair_stress,
+                energy,
+            };
+            tasks.push((start, out, z, eps));
         }
-        let (c_ab, m_ab) = (&self.c_ab, &self.m_ab);
-        let work = |(start, g, r, e, eps): (
-            usize,
-            &mut [Columns<D>],
-            &mut [Columns<D>],
-            &mut [f64],
-            &mut [Vector<D>],
-        )| {
+        let c_ab = &self.c_ab;
+        let work = |(start, out, z, eps): Task<'_, D>| {
             let first = input.offsets[start];
-            for (a, ((g, r), e)) in (start..).zip(g.iter_mut().zip(r).zip(e)) {
+            for (l, z) in z.iter_mut().enumerate() {
+                let a = start + l;
                 let pairs = input.offsets[a] - first..input.offsets[a + 1] - first;
-                (*g, *r, *e) = Self::particle(c_ab, m_ab, input, a, &mut eps[pairs]);
+                let slot = Slot {
+                    defgrad: &mut out.defgrad[l],
+                    stress: &mut out.stress[l],
+                    volume: &mut out.volume[l],
+                    pair_stress: &mut out.pair_stress[l],
+                    energy: &mut out.energy[l],
+                    z,
+                    eps: &mut eps[pairs],
+                };
+                if let Some(err) = Self::particle(c_ab, input, &stress, a, slot) {
+                    return Some(err);
+                }
             }
+            None
         };
         if parallel {
-            tasks.into_par_iter().for_each(work);
+            tasks
+                .into_par_iter()
+                .map(work)
+                .find_first(Option::is_some)
+                .flatten()
         } else {
-            tasks.into_iter().for_each(work);
+            tasks.into_iter().map(work).find(Option::is_some).flatten()
         }
     }
 
-    /// The hourglass force on `a` through its fixed samples, `R_a Σ_f c_af`, after
+    /// The stress and hourglass force on `a`,
+    /// `Z_a s_a − Σ_b Z_b c_ba + κ Σ_b w_ab (ε_ba − ε_ab)`, after
     /// [`evaluate`](Self::evaluate).
-    pub(crate) fn face_force(&self, input: &HourglassInput<'_, D>, a: usize) -> Vector<D> {
-        (0..basis_len(D)).fold(Vector::zeros(), |p, j| {
-            p + self.r[a][j] * input.face_c[a][j]
-        })
-    }
-
-    /// The hourglass force on `a` from its pair entry `k` (to `b`),
-    /// `R_a c_ab − κ w_ab ε_ab − R_b c_ba + κ w_ab ε_ba` (a detached particle's terms are
-    /// zero), after [`evaluate`](Self::evaluate).
-    pub(crate) fn pair_force(
-        &self,
-        input: &HourglassInput<'_, D>,
-        a: usize,
-        k: usize,
-    ) -> Vector<D> {
-        let b = input.neighbours[k] as usize;
+    #[inline]
+    pub(crate) fn force(&self, input: &BodyInput<'_, D>, a: usize) -> Vector<D> {
         let nb = basis_len(D);
-        let w = input.weight[k];
-        let mut f = Vector::<D>::zeros();
-        if !input.detached[a] {
-            f += (0..nb).fold(Vector::zeros(), |p, j| p + self.r[a][j] * self.c_ab[k][j]);
-            f -= self.eps[k] * (input.kappa * w);
+        let mut f = (0..nb).fold(Vector::zeros(), |p, j| p + self.z[a][j] * self.sum_c[a][j]);
+        let mut hg = Vector::<D>::zeros();
+        for k in input.offsets[a]..input.offsets[a + 1] {
+            let b = input.neighbours[k] as usize;
+            let (z_b, c_ba) = (&self.z[b], &self.c_ba[k]);
+            f -= (0..nb).fold(Vector::zeros(), |p, j| p + z_b[j] * c_ba[j]);
+            hg += (self.eps[self.reverse[k]] - self.eps[k]) * input.weight[k];
         }
-        if !input.detached[b] {
-            f -= (0..nb).fold(Vector::zeros(), |p, j| p + self.r[b][j] * self.c_ba[k][j]);
-            f += self.eps[self.reverse[k]] * (input.kappa * w);
-        }
-        f
+        f + hg * input.kappa
     }
 }
 
