@@ -259,6 +259,10 @@ pub struct ElasticBody<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> {
     pair_x: Vec<Vector<D>>,
     /// `B_a = Σ_b w_ab X_ab ⊗ X_ab` per particle (hourglass control).
     hourglass_moment: Vec<Matrix<D>>,
+    /// `Σ_b g_ab` per particle (the stress force's own-particle part, linear gradient).
+    gradient_sum: Vec<Vector<D>>,
+    /// `Σ_b w_ab X_ab` per particle (the hourglass force's own-particle part).
+    weighted_offset: Vec<Vector<D>>,
     correction: Vec<Matrix<D>>,
     detached: Vec<bool>,
 
@@ -379,6 +383,8 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
             hourglass_weight: Vec::new(),
             pair_x: Vec::new(),
             hourglass_moment: vec![Matrix::zeros(); n],
+            gradient_sum: vec![Vector::zeros(); n],
+            weighted_offset: vec![Vector::zeros(); n],
             correction: vec![Matrix::identity(); n],
             detached: vec![false; n],
             defgrad: vec![Matrix::identity(); n],
@@ -712,6 +718,7 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
         let (mut largest_linear, mut largest) = (0.0_f64, 0.0_f64);
         for a in 0..n {
             let mut moment = Matrix::<D>::zeros();
+            let (mut gradient_sum, mut weighted_offset) = (Vector::<D>::zeros(), Vector::zeros());
             let (mut sum_linear, mut sum) = (0.0, 0.0);
             for k in self.offsets[a]..self.offsets[a + 1] {
                 let b = self.neighbours[k] as usize;
@@ -740,6 +747,8 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
                 sum += self.g_ab[k].norm();
                 self.pair_x[k] = -r_ab;
                 moment += r_ab * r_ab.transpose() * self.hourglass_weight[k];
+                gradient_sum += self.g_ab[k];
+                weighted_offset -= r_ab * self.hourglass_weight[k];
             }
             if let (Some(Some(fit)), Some(samples)) = (fits.get(a), faces.get(a)) {
                 for (x_f, v_f) in samples {
@@ -754,6 +763,8 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
                 }
             }
             self.hourglass_moment[a] = moment;
+            self.gradient_sum[a] = gradient_sum;
+            self.weighted_offset[a] = weighted_offset;
             largest_linear = largest_linear.max(sum_linear);
             largest = largest.max(sum);
         }
@@ -895,7 +906,8 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
         // is detached; for the quadratic gradient [`QuadraticTerms::force`] gives the first
         // two terms.
         let quadratic_terms = &self.quadratic;
-        let (offsets, nbr, g_ab, g_ba) = (&self.offsets, &self.neighbours, &self.g_ab, &self.g_ba);
+        let (offsets, nbr, g_ba) = (&self.offsets, &self.neighbours, &self.g_ba);
+        let (gradient_sum, weighted_offset) = (&self.gradient_sum, &self.weighted_offset);
         let (hw, pair_x, x, detached) = (
             &self.hourglass_weight,
             &self.pair_x,
@@ -911,23 +923,26 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
                 let f = if quadratic {
                     quadratic_terms.force(&input, a)
                 } else {
-                    let ta = pair_stress[a];
-                    let mut f = Vector::<D>::zeros();
+                    // The own-particle parts by the reference sums: Σ_b T_a g_ab =
+                    // T_a Σ_b g_ab, Σ_b w_ab (F_a X_ab − x_ab) = F_a Σ_b w_ab X_ab − Σ_b w_ab x_ab.
+                    let mut f = pair_stress[a] * gradient_sum[a];
+                    let (mut eps_b, mut wx) = (Vector::<D>::zeros(), Vector::<D>::zeros());
                     for k in offsets[a]..offsets[a + 1] {
                         let b = nbr[k] as usize;
-                        f += ta * g_ab[k] - pair_stress[b] * g_ba[k];
+                        f -= pair_stress[b] * g_ba[k];
                         if kappa > 0.0 {
-                            let big_x = pair_x[k];
-                            let xab = x[b] - x[a];
-                            let mut eps = Vector::<D>::zeros();
-                            if !detached[a] {
-                                eps += defgrad[a] * big_x - xab;
-                            }
+                            let wxab = (x[b] - x[a]) * hw[k];
+                            wx += wxab;
                             if !detached[b] {
-                                eps += defgrad[b] * big_x - xab;
+                                eps_b += defgrad[b] * (pair_x[k] * hw[k]) - wxab;
                             }
-                            f -= eps * (kappa * hw[k]);
                         }
+                    }
+                    if kappa > 0.0 {
+                        if !detached[a] {
+                            eps_b += defgrad[a] * weighted_offset[a] - wx;
+                        }
+                        f -= eps_b * kappa;
                     }
                     f
                 };
@@ -1315,6 +1330,8 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> Structure<D> for Ela
         compact(&mut self.pair_stress, &remove);
         compact(&mut self.hourglass_energy, &remove);
         compact(&mut self.hourglass_moment, &remove);
+        compact(&mut self.gradient_sum, &remove);
+        compact(&mut self.weighted_offset, &remove);
         self.compute_corrections(&affected);
         self.pair_gradients();
         self.forces_valid = false;
