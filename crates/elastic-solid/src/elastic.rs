@@ -1000,7 +1000,8 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
                     vols[l] = volume0[a];
                     continue;
                 }
-                // Hourglass sums C_a = Σ_b w_ab x_ab ⊗ X_ab and s_a = Σ_b w_ab |x_ab|².
+                // F_a, Ḟ_a and the hourglass sums C_a = Σ_b w_ab x_ab ⊗ X_ab and
+                // s_a = Σ_b w_ab |x_ab|².
                 let (mut f, mut fdot) = (Matrix::<D>::zeros(), Matrix::<D>::zeros());
                 let mut c_hg = Matrix::<D>::zeros();
                 let mut s_hg = 0.0;

@@ -219,9 +219,9 @@ pub(crate) struct StressOutput<'a, const D: usize> {
     pub(crate) stress: &'a mut [Matrix<D>],
     /// `V_a = V⁰_a det F_a`.
     pub(crate) volume: &'a mut [f64],
-    /// `T_a = V⁰_a P_a`.
+    /// `T_a = V⁰_a P_a` (plus the linear gradient's hourglass term `κ (F_a B_a − C_a)`).
     pub(crate) pair_stress: &'a mut [Matrix<D>],
-    /// The hourglass energy `½ κ Σ_b w_ab |ε_ab|²`.
+    /// The hourglass energy `½ κ Σ_b w_ab |ε_ab|²` (`ε_ab` the gradient's own residual).
     pub(crate) energy: &'a mut [f64],
 }
 
