@@ -31,6 +31,7 @@ mod common;
 #[path = "common/plot.rs"]
 mod plot;
 
+use floe::coupling::CouplingIterations;
 use floe::coupling::cases::{
     BoxSample, ElasticGate, FloatingBox, FloatingBoxRun, HydrostaticPlate, MeltingBlock,
     dry_plate_deflection, elastic_gate, floating_box, heave_period, hydrostatic_plate,
@@ -358,7 +359,10 @@ fn gate(rows: &mut Vec<Row>) -> Result<Vec<(f64, f64, f64)>, String> {
         poisson_ratio: 0.47,
         t_end: 0.4,
         relaxation: 1.0,
-        coupling_iterations: 30,
+        coupling: CouplingIterations {
+            max_iterations: 30,
+            ..CouplingIterations::default()
+        },
         solid: ElasticParams {
             gradient: GradientOrder::Quadratic,
             hourglass: 5.0,

@@ -5,11 +5,13 @@
 //! another SPH code gives 45.8 mm / 19.6 mm at E = 7.8 MPa.
 //!
 //! ```text
-//! cargo run --release --example elastic_gate -- [N_THICK=3] [E=12e6] [NU=0.4] [T_END=0.4] [RELAXATION=0.3] [OUT_DIR] [ITERATIONS=1] [GRADIENT=linear] [ALPHA=5] [CLAMP=particles] [BASIN=open]
+//! cargo run --release --example elastic_gate -- [N_THICK=3] [E=12e6] [NU=0.4] [T_END=0.4] [RELAXATION=0.3] [OUT_DIR] [ITERATIONS=1] [GRADIENT=linear] [ALPHA=5] [CLAMP=particles] [BASIN=open] [UPDATE=aitken] [TOLERANCE=1e-3]
 //! ```
 //! `GRADIENT`, `ALPHA` and `CLAMP` are the gate's reference gradient, hourglass coefficient
 //! and clamp model as in the `hydrostatic_plate` example; `BASIN` the `x` (m) of a wall that
-//! closes the floor for long runs (`open`: the experiment's floor, ending at 0.5 m).
+//! closes the floor for long runs (`open`: the experiment's floor, ending at 0.5 m);
+//! `UPDATE` (`aitken` or `quasi-newton`) and `TOLERANCE` the coupling iterations' interface
+//! update and relative velocity tolerance (`floe_coupling::CouplingIterations`).
 //! Writes `tip.csv` (t, horizontal and vertical tip displacement, closest approaches; a row
 //! per step, written as the run goes so that a stopped run keeps what it reached),
 //! `checkpoint.bin` (the whole state, every five minutes of wall time and at the end) and
@@ -34,8 +36,8 @@ mod resume;
 #[path = "common/solid.rs"]
 mod solid;
 
-use floe::coupling::Simulation;
 use floe::coupling::cases::{ElasticGate, GateSample, elastic_gate_with};
+use floe::coupling::{CouplingIterations, InterfaceUpdate, Simulation};
 use floe::kernel::CubicSpline;
 use std::path::Path;
 
@@ -103,7 +105,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let t_end: f64 = common::arg(3, "T_END", 0.4)?;
     let relaxation: f64 = common::arg(4, "RELAXATION", 0.3)?;
     let out = common::out_dir(5, "out/elastic_gate")?;
-    let coupling_iterations: usize = common::arg(6, "ITERATIONS", 1)?;
     let solid = solid::params(7)?;
     let basin = match common::arg(10, "BASIN", "open".to_string())?.as_str() {
         "open" => None,
@@ -112,13 +113,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 .map_err(|e| format!("BASIN = '{x}': {e} (give metres or open)"))?,
         ),
     };
+    let coupling = CouplingIterations {
+        max_iterations: common::arg(6, "ITERATIONS", 1)?,
+        update: common::arg(11, "UPDATE", InterfaceUpdate::Aitken)?,
+        tolerance: common::arg(12, "TOLERANCE", CouplingIterations::default().tolerance)?,
+        ..CouplingIterations::default()
+    };
     let case = ElasticGate {
         n_thick,
         youngs_modulus,
         poisson_ratio,
         t_end,
         relaxation,
-        coupling_iterations,
+        coupling,
         solid,
         basin,
     };
@@ -153,7 +160,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!(
         "{n_thick} across, E = {youngs_modulus:.3e} Pa, ν = {poisson_ratio}, ω = {relaxation}, \
          {:?} gradient, α = {}, {:?} clamp ({:?} particles): reached t = {reached:.4} s; \
-         peak tip displacement {:.1} mm horizontal, {:.1} mm vertical; coupling iterations {iterations:.1} per step (most \
+         peak tip displacement {:.1} mm horizontal, {:.1} mm vertical; coupling iterations ({:?}, tolerance {:e}) {iterations:.1} per step (most \
          {max_iterations}); closest water to gate {fluid_gate:.3} Δx, to walls {fluid_wall:.3} Δx; {:.1} s from t = {resumed_from:.4} s{}",
         solid.gradient,
         solid.hourglass,
@@ -161,6 +168,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         run.particles,
         1e3 * px,
         1e3 * py,
+        coupling.update,
+        coupling.tolerance,
         run.wall_seconds,
         run.stopped
             .as_deref()
@@ -168,9 +177,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     );
     common::write_csv(
         &out.join("summary.csv"),
-        "n_thick,E,nu,relaxation,gradient,alpha,clamp,basin,t_end,reached_t,peak_dx,peak_dy,closest_fluid_gate,closest_fluid_wall,stopped,fluid_particles,gate_particles,resumed_from_t,wall_s",
+        "n_thick,E,nu,relaxation,update,tolerance,gradient,alpha,clamp,basin,t_end,reached_t,peak_dx,peak_dy,closest_fluid_gate,closest_fluid_wall,stopped,fluid_particles,gate_particles,resumed_from_t,wall_s",
         [format!(
-            "{n_thick},{youngs_modulus},{poisson_ratio},{relaxation},{:?},{},{:?},{},{t_end},{reached:.5},{px:.6e},{py:.6e},{fluid_gate:.4},{fluid_wall:.4},\"{}\",{},{},{resumed_from:.5},{:.2}",
+            "{n_thick},{youngs_modulus},{poisson_ratio},{relaxation},{:?},{:e},{:?},{},{:?},{},{t_end},{reached:.5},{px:.6e},{py:.6e},{fluid_gate:.4},{fluid_wall:.4},\"{}\",{},{},{resumed_from:.5},{:.2}",
+            coupling.update,
+            coupling.tolerance,
             solid.gradient,
             solid.hourglass,
             solid.clamp,

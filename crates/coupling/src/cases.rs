@@ -1244,8 +1244,9 @@ pub struct ElasticGate {
     pub t_end: f64,
     /// Interface-force relaxation ([`SimulationBuilder::force_relaxation`]).
     pub relaxation: f64,
-    /// Most coupling iterations per step ([`CouplingIterations`]; 1: explicit coupling).
-    pub coupling_iterations: usize,
+    /// The coupling iterations of each step ([`CouplingIterations`]: the most iterations,
+    /// 1 for the explicit coupling; the tolerance; the interface update).
+    pub coupling: CouplingIterations,
     /// The gate's numerical parameters (reference gradient, hourglass control, clamp
     /// model, damping); the case sets their gravity (`−9.81` m/s² vertically).
     pub solid: ElasticParams<2>,
@@ -1423,10 +1424,7 @@ pub fn elastic_gate_with<'a>(
         .wall(ParticleSet::from_lattice(walls, dx, 1000.0).map_err(|_| bad("n_thick", dx))?)
         .structure(Box::new(body))
         .force_relaxation(case.relaxation)
-        .coupling_iterations(CouplingIterations {
-            max_iterations: case.coupling_iterations,
-            ..CouplingIterations::default()
-        })
+        .coupling_iterations(case.coupling)
         .build()?;
     if let Some(state) = resume {
         sim.restore(state)?;

@@ -8,11 +8,14 @@ use floe_isph::{Boundary, Fluid, Isph};
 use floe_kernel::{CellGrid, Kernel, NeighbourList, ParticleSet, Periodicity, Vector};
 
 mod contact;
+mod fixed_point;
 mod interface;
 mod mooring;
 mod state;
 
 pub use contact::{CONTACT_OMEGA_DT, wall_contact_force};
+use fixed_point::FixedPoint;
+pub use fixed_point::InterfaceUpdate;
 pub use interface::{
     InterfacePressure, SCALE_BOUNDS, interface_pressure_force, interface_viscous_force,
     uniform_pressure_scale,
@@ -327,6 +330,9 @@ pub struct CouplingIterations {
     pub tolerance: f64,
     /// Relaxation of each step's first update, `ω_0 ∈ (0, 1]` (default 0.5).
     pub initial_relaxation: f64,
+    /// How the iterations after the first update the interface velocity (default
+    /// [`InterfaceUpdate::Aitken`]).
+    pub update: InterfaceUpdate,
 }
 
 impl Default for CouplingIterations {
@@ -335,6 +341,7 @@ impl Default for CouplingIterations {
             max_iterations: 1,
             tolerance: 1e-3,
             initial_relaxation: 0.5,
+            update: InterfaceUpdate::Aitken,
         }
     }
 }
@@ -1009,7 +1016,7 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
         let start = iterate.then(|| self.state());
         let scale_floor = self.isph.params().gravity.norm() * dt;
         let mut guess: Option<Vec<Vec<Vector<D>>>> = None;
-        let mut previous: Option<(Vec<Vector<D>>, f64)> = None;
+        let mut fixed_point = FixedPoint::new(c.update, c.initial_relaxation);
         let (mut iterations, mut residual, mut structure_seconds) = (0, 0.0, 0.0);
         let exchange = loop {
             iterations += 1;
@@ -1018,55 +1025,29 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
             let Some(start) = &start else {
                 break exchange;
             };
-            // r = ṽ − v_b over all solid particles, in a fixed order.
-            let mut r = Vec::new();
+            // x = v_b, y = ṽ over all solid particles, in a fixed order; r = y − x.
+            let (mut x, mut y) = (Vec::new(), Vec::new());
             let (mut r2, mut v2) = (0.0, 0.0);
             for s in &self.solids {
                 for (v, vb) in s.body.velocities().iter().zip(&s.view.velocity) {
-                    r.push(v - vb);
+                    x.push(*vb);
+                    y.push(*v);
                     r2 += (v - vb).norm_squared();
                     v2 += v.norm_squared();
                 }
             }
-            let n = r.len().max(1) as f64;
+            let n = x.len().max(1) as f64;
             residual = (r2 / n).sqrt() / (v2 / n).sqrt().max(scale_floor).max(f64::MIN_POSITIVE);
             if residual <= c.tolerance || iterations >= c.max_iterations {
                 break exchange;
             }
-            let omega = match &previous {
-                None => c.initial_relaxation,
-                Some((r_prev, omega_prev)) => {
-                    let (mut num, mut den) = (0.0, 0.0);
-                    for (rk, rp) in r.iter().zip(r_prev) {
-                        let d = rk - rp;
-                        num += rp.dot(&d);
-                        den += d.norm_squared();
-                    }
-                    let w = -omega_prev * num / den;
-                    if w.is_finite() && w > 0.0 {
-                        w.min(1.0)
-                    } else {
-                        c.initial_relaxation
-                    }
-                }
-            };
-            let mut k = 0;
+            let mut flat = fixed_point.next(&x, &y).into_iter();
             let next: Vec<Vec<Vector<D>>> = self
                 .solids
                 .iter()
-                .map(|s| {
-                    s.view
-                        .velocity
-                        .iter()
-                        .map(|vb| {
-                            k += 1;
-                            vb + r[k - 1] * omega
-                        })
-                        .collect()
-                })
+                .map(|s| flat.by_ref().take(s.view.velocity.len()).collect())
                 .collect();
             guess = Some(next);
-            previous = Some((r, omega));
             self.rewind(start)?;
         };
         let (step, time) = (self.steps, self.time);

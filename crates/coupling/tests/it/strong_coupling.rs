@@ -2,12 +2,14 @@
 //! (density 0.2 of the water's) floating in a tank at rest. An incompressible fluid loads it
 //! with an added mass several times its own, which the explicit coupling amplifies step by
 //! step (Causin, Gerbeau & Nobile 2005); iterating each step to the interface fixed point
-//! removes the instability.
+//! removes the instability. The elastic gate compares the two interface updates.
 
-use floe_coupling::CouplingIterations;
 use floe_coupling::cases::{
-    FloatingBox, FloatingBoxRun, floating_box, heave_period, heave_period_estimate, tank_heave,
+    ElasticGate, ElasticGateRun, FloatingBox, FloatingBoxRun, elastic_gate, floating_box,
+    heave_period, heave_period_estimate, tank_heave,
 };
+use floe_coupling::{CouplingIterations, InterfaceUpdate};
+use floe_elastic::{ClampModel, ElasticParams, GradientOrder};
 use floe_isph::PpeSource;
 
 /// The floating box of `tests/it/floating_box.rs` (0.2 m × 0.1 m in a 0.6 m wide tank of
@@ -83,4 +85,88 @@ fn iterated_coupling_floats_a_light_box() {
     );
     assert!((draft / run.archimedes - 1.0).abs() < 0.02);
     assert!((period / estimate - 1.0).abs() < 0.10);
+}
+
+/// The elastic gate (Antoci et al. 2007; 3 particles across, `E = 7.8 MPa`, `ν = 0.47`, the
+/// quadratic gradient with the face clamp, no force relaxation) for its first 0.02 s with
+/// up to 40 coupling iterations a step of the given update and tolerance.
+fn gate_opening(update: InterfaceUpdate, tolerance: f64) -> ElasticGateRun {
+    let case = ElasticGate {
+        n_thick: 3,
+        youngs_modulus: 7.8e6,
+        poisson_ratio: 0.47,
+        t_end: 0.02,
+        relaxation: 1.0,
+        coupling: CouplingIterations {
+            max_iterations: 40,
+            tolerance,
+            update,
+            ..CouplingIterations::default()
+        },
+        solid: ElasticParams {
+            gradient: GradientOrder::Quadratic,
+            hourglass: 5.0,
+            clamp: ClampModel::Face,
+            ..ElasticParams::default()
+        },
+        basin: None,
+    };
+    let run = elastic_gate(&case).expect("the gate case builds");
+    assert_eq!(run.stopped, None);
+    run
+}
+
+/// Mean coupling iterations per step.
+fn mean_iterations(run: &ElasticGateRun) -> f64 {
+    run.samples.iter().map(|s| s.iterations).sum::<usize>() as f64 / run.samples.len() as f64
+}
+
+/// The quasi-Newton interface update (IQN-ILS) on the elastic gate, a light structure under
+/// a heavy load of water, against Aitken's relaxation converged to a relative velocity
+/// tolerance of 1e-6 (the reference): at the same tolerance it finds the same fixed point
+/// (tip displacement within 1e-5 of the reference's largest, ten times the 1e-6 measured)
+/// in at most three quarters of the iterations (measured: 7.8 against 14.1 a step to
+/// 0.03 s); at a tolerance of 1e-4 its tip stays within 1e-4 of the reference (the
+/// tolerance; measured ≤ 2e-5 to 0.02 s, where Aitken at the default 1e-3 is 1.9e-4 off,
+/// and 1.5e-2 off from 0.028 s on).
+#[test]
+fn quasi_newton_update_converges_the_gate_in_fewer_iterations() {
+    let reference = gate_opening(InterfaceUpdate::Aitken, 1e-6);
+    let tight = gate_opening(InterfaceUpdate::QuasiNewton, 1e-6);
+    let loose = gate_opening(InterfaceUpdate::QuasiNewton, 1e-4);
+    let scale = reference
+        .samples
+        .iter()
+        .map(|s| s.dx.abs())
+        .fold(0.0, f64::max);
+    // The reference's tip displacement at time t, linearly interpolated between its steps.
+    let at = |t: f64| {
+        let s = &reference.samples;
+        let k = s.partition_point(|p| p.t < t).clamp(1, s.len() - 1);
+        let (a, b) = (s[k - 1], s[k]);
+        let w = ((t - a.t) / (b.t - a.t)).clamp(0.0, 1.0);
+        (a.dx + w * (b.dx - a.dx), a.dy + w * (b.dy - a.dy))
+    };
+    for (run, bound) in [(&tight, 1e-5), (&loose, 1e-4)] {
+        for s in &run.samples {
+            let (dx, dy) = at(s.t);
+            assert!(
+                (s.dx - dx).abs().max((s.dy - dy).abs()) <= bound * scale,
+                "t = {}: tip ({:e}, {:e}) against the reference's ({dx:e}, {dy:e})",
+                s.t,
+                s.dx,
+                s.dy
+            );
+        }
+    }
+    let (aitken, quasi_newton) = (mean_iterations(&reference), mean_iterations(&tight));
+    println!(
+        "iterations a step at 1e-6: Aitken {aitken:.2}, quasi-Newton {quasi_newton:.2}; \
+         quasi-Newton at 1e-4: {:.2}",
+        mean_iterations(&loose)
+    );
+    assert!(
+        quasi_newton <= 0.75 * aitken,
+        "quasi-Newton {quasi_newton:.2} against Aitken {aitken:.2} iterations a step"
+    );
 }
