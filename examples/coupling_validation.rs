@@ -127,7 +127,7 @@ fn box_case(ratio: f64, n_depth: usize, t_end: f64, release: u32, blend: f64) ->
         t_end,
         free: true,
         relaxation: 1.0,
-        coupling_iterations: 1,
+        coupling: CouplingIterations::default(),
         sway: None,
         lid: None,
         source: PpeSource::with_density_weight(blend),
@@ -303,7 +303,7 @@ fn plate(
         n_thick,
         t_end: 0.5,
         relaxation: 0.2,
-        coupling_iterations: 1,
+        coupling: CouplingIterations::default(),
         max_dt: f64::INFINITY,
         solid: ElasticParams {
             background_damping: 0.02 * HydrostaticPlate::first_mode(),
@@ -359,10 +359,7 @@ fn gate(rows: &mut Vec<Row>) -> Result<Vec<(f64, f64, f64)>, String> {
         poisson_ratio: 0.47,
         t_end: 0.4,
         relaxation: 1.0,
-        coupling: CouplingIterations {
-            max_iterations: 30,
-            ..CouplingIterations::default()
-        },
+        coupling: CouplingIterations::up_to(30),
         solid: ElasticParams {
             gradient: GradientOrder::Quadratic,
             hourglass: 5.0,

@@ -27,6 +27,8 @@
 //! experiment's and the other SPH code's peaks as levels.
 
 mod common;
+#[path = "common/coupling.rs"]
+mod coupling;
 #[path = "common/csv_stream.rs"]
 mod csv_stream;
 #[path = "common/plot.rs"]
@@ -36,8 +38,8 @@ mod resume;
 #[path = "common/solid.rs"]
 mod solid;
 
+use floe::coupling::Simulation;
 use floe::coupling::cases::{ElasticGate, GateSample, elastic_gate_with};
-use floe::coupling::{CouplingIterations, InterfaceUpdate, Simulation};
 use floe::kernel::CubicSpline;
 use std::path::Path;
 
@@ -113,12 +115,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 .map_err(|e| format!("BASIN = '{x}': {e} (give metres or open)"))?,
         ),
     };
-    let coupling = CouplingIterations {
-        max_iterations: common::arg(6, "ITERATIONS", 1)?,
-        update: common::arg(11, "UPDATE", InterfaceUpdate::Aitken)?,
-        tolerance: common::arg(12, "TOLERANCE", CouplingIterations::default().tolerance)?,
-        ..CouplingIterations::default()
-    };
+    let coupling = coupling::iterations(6, 11)?;
     let case = ElasticGate {
         n_thick,
         youngs_modulus,

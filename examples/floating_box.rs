@@ -4,7 +4,7 @@
 //! the same tank.
 //!
 //! ```text
-//! cargo run --release --example floating_box -- [DENSITY_RATIO=0.5] [N_DEPTH=20] [T_END=3] [RELAXATION=1] [OUT_DIR] [ITERATIONS=1] [FREE=1] [RELEASE=0] [BLEND=0] [MAX_DT=inf]
+//! cargo run --release --example floating_box -- [DENSITY_RATIO=0.5] [N_DEPTH=20] [T_END=3] [RELAXATION=1] [OUT_DIR] [ITERATIONS=1] [FREE=1] [RELEASE=0] [BLEND=0] [MAX_DT=inf] [UPDATE=aitken] [TOLERANCE=1e-3]
 //! ```
 //! `RELEASE`: whole spacings by which the box starts above its lattice-rounded draft (a
 //! larger first excursion; the water fills the lattice under it). `BLEND`: weight of the
@@ -26,6 +26,8 @@
 //! `summary.csv` (draft vs Archimedes, heave period vs the estimate, cost).
 
 mod common;
+#[path = "common/coupling.rs"]
+mod coupling;
 
 use floe::coupling::cases::{
     FloatingBox, floating_box, heave_period, heave_period_estimate, tank_heave,
@@ -38,7 +40,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let t_end: f64 = common::arg(2, "T_END", 3.0)?;
     let relaxation: f64 = common::arg(3, "RELAXATION", 1.0)?;
     let out = common::out_dir(4, "out/floating_box")?;
-    let coupling_iterations: usize = common::arg(5, "ITERATIONS", 1)?;
+    let coupling = coupling::iterations(5, 10)?;
     // 0: heave only; 1: free to heave, sway and roll.
     let free: u8 = common::arg(6, "FREE", 1)?;
     let (width, depth, size) = (0.6, 0.2, (0.2, 0.1));
@@ -58,7 +60,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         t_end,
         free: free != 0,
         relaxation,
-        coupling_iterations,
+        coupling,
         sway: None,
         lid: None,
         source: PpeSource::with_density_weight(blend),

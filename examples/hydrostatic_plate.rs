@@ -5,7 +5,7 @@
 //! dry under the same load.
 //!
 //! ```text
-//! cargo run --release --example hydrostatic_plate -- [N_THICK=3,4,6] [RELAXATION=0.2] [T_END=0.5] [OUT_DIR] [ITERATIONS=1] [GRADIENT=linear] [ALPHA=5] [CLAMP=particles] [MAX_DT=inf] [DAMPING=0]
+//! cargo run --release --example hydrostatic_plate -- [N_THICK=3,4,6] [RELAXATION=0.2] [T_END=0.5] [OUT_DIR] [ITERATIONS=1] [GRADIENT=linear] [ALPHA=5] [CLAMP=particles] [MAX_DT=inf] [DAMPING=0] [UPDATE=aitken] [TOLERANCE=1e-3]
 //! ```
 //! `N_THICK` is a comma-separated list of particles through the plate; `GRADIENT` the
 //! plate's reference gradient, `linear` or `quadratic` (`floe_elastic::GradientOrder`),
@@ -27,6 +27,8 @@
 //! `deflection_<n>.csv`); a checkpoint of other arguments is refused.
 
 mod common;
+#[path = "common/coupling.rs"]
+mod coupling;
 #[path = "common/csv_stream.rs"]
 mod csv_stream;
 #[path = "common/resume.rs"]
@@ -49,7 +51,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let relaxation: f64 = common::arg(1, "RELAXATION", 0.2)?;
     let t_end: f64 = common::arg(2, "T_END", 0.5)?;
     let out = common::out_dir(3, "out/hydrostatic_plate")?;
-    let coupling_iterations: usize = common::arg(4, "ITERATIONS", 1)?;
+    let coupling = coupling::iterations(4, 10)?;
     let max_dt: f64 = common::arg(8, "MAX_DT", f64::INFINITY)?;
     let solid = floe::elastic::ElasticParams {
         background_damping: common::arg(9, "DAMPING", 0.0)?,
@@ -65,7 +67,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             n_thick,
             t_end,
             relaxation,
-            coupling_iterations,
+            coupling,
             max_dt,
             solid,
         };

@@ -50,8 +50,9 @@ pub struct FloatingBox {
     pub free: bool,
     /// Interface-force relaxation ([`SimulationBuilder::force_relaxation`]; 1: none).
     pub relaxation: f64,
-    /// Most coupling iterations per step ([`CouplingIterations`]; 1: explicit coupling).
-    pub coupling_iterations: usize,
+    /// The coupling iterations of each step ([`CouplingIterations`]: the most iterations,
+    /// 1 for the explicit coupling; the tolerance; the interface update).
+    pub coupling: CouplingIterations,
     /// The tank's horizontal motion, walls and floor together (`None`: at rest).
     pub sway: Option<Sway>,
     /// Height of a lid that closes the tank (three wall layers above it; a multiple of the
@@ -465,10 +466,7 @@ pub fn floating_box(case: &FloatingBox) -> Result<FloatingBoxRun> {
     let mut sim = builder
         .structure(Box::new(body))
         .force_relaxation(case.relaxation)
-        .coupling_iterations(CouplingIterations {
-            max_iterations: case.coupling_iterations,
-            ..CouplingIterations::default()
-        })
+        .coupling_iterations(case.coupling)
         .max_dt(case.max_dt)
         .build()?;
     let mut rec = Recorder {
@@ -523,7 +521,7 @@ pub fn sloshing_tank(n_depth: usize, amplitude: f64, periods: f64) -> FloatingBo
         t_end: periods * std::f64::consts::TAU / omega,
         free: true,
         relaxation: 1.0,
-        coupling_iterations: 30,
+        coupling: CouplingIterations::up_to(30),
         sway: Some(Sway { amplitude, omega }),
         lid: Some((0.4 / dx).round() * dx),
         source: PpeSource::DivergenceFree,
@@ -547,8 +545,9 @@ pub struct HydrostaticPlate {
     pub t_end: f64,
     /// Interface-force relaxation ([`SimulationBuilder::force_relaxation`]; 1: none).
     pub relaxation: f64,
-    /// Most coupling iterations per step ([`CouplingIterations`]; 1: explicit coupling).
-    pub coupling_iterations: usize,
+    /// The coupling iterations of each step ([`CouplingIterations`]: the most iterations,
+    /// 1 for the explicit coupling; the tolerance; the interface update).
+    pub coupling: CouplingIterations,
     /// Largest coupled step (s; [`SimulationBuilder::max_dt`]); `f64::INFINITY` leaves the
     /// step to the fluid.
     pub max_dt: f64,
@@ -946,10 +945,7 @@ pub fn hydrostatic_plate_with<'a>(
         .wall(tank.walls)
         .structure(Box::new(body))
         .force_relaxation(case.relaxation)
-        .coupling_iterations(CouplingIterations {
-            max_iterations: case.coupling_iterations,
-            ..CouplingIterations::default()
-        })
+        .coupling_iterations(case.coupling)
         .max_dt(case.max_dt)
         .build()?;
     if let Some(state) = resume {

@@ -335,6 +335,23 @@ pub struct CouplingIterations {
     pub update: InterfaceUpdate,
 }
 
+impl CouplingIterations {
+    /// At most `max_iterations` a step, with the default tolerance and update.
+    ///
+    /// ```
+    /// use floe_coupling::CouplingIterations;
+    /// let c = CouplingIterations::up_to(30);
+    /// assert_eq!(c.max_iterations, 30);
+    /// assert_eq!(c.tolerance, CouplingIterations::default().tolerance);
+    /// ```
+    pub fn up_to(max_iterations: usize) -> Self {
+        Self {
+            max_iterations,
+            ..Self::default()
+        }
+    }
+}
+
 impl Default for CouplingIterations {
     fn default() -> Self {
         Self {

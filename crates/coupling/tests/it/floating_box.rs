@@ -2,6 +2,7 @@
 //! third law of the interface forces at every step, and the heave period against linear
 //! potential flow in the same tank.
 
+use floe_coupling::CouplingIterations;
 use floe_coupling::cases::{FloatingBox, FloatingBoxRun, floating_box, heave_period, tank_heave};
 use floe_isph::PpeSource;
 
@@ -22,7 +23,7 @@ fn case(ratio: f64, initial_draft: f64, t_end: f64, source: PpeSource, max_dt: f
         t_end,
         free: true,
         relaxation: 1.0,
-        coupling_iterations: 1,
+        coupling: CouplingIterations::default(),
         sway: None,
         lid: None,
         source,

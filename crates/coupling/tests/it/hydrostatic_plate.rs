@@ -3,10 +3,10 @@
 //! The mid-span deflection averaged over t ∈ [0.25, 0.5] s is compared with plate theory,
 //! `−q L⁴/(384 D)` = −7.06·10⁻⁵ m, and with the same plate relaxed dry under the same load.
 
-use floe_coupling::InterfacePressure;
 use floe_coupling::cases::{
     HydrostaticPlate, dry_plate_deflection, fixed_floor_load, hydrostatic_plate,
 };
+use floe_coupling::{CouplingIterations, InterfacePressure};
 use floe_elastic::ElasticParams;
 
 /// CI resolution: 3 particles through the plate (Δx = 16.7 mm; 7200 fluid particles),
@@ -46,7 +46,7 @@ fn hydrostatic_plate_mid_span_deflection_matches_plate_theory_and_the_dry_plate(
         n_thick: 3,
         t_end: 0.5,
         relaxation: 0.2,
-        coupling_iterations: 1,
+        coupling: CouplingIterations::default(),
         max_dt: f64::INFINITY,
         solid: ElasticParams {
             background_damping: 0.02 * HydrostaticPlate::first_mode(),

@@ -26,7 +26,7 @@ fn light_box(iterations: usize) -> (FloatingBox, floe_coupling::Result<FloatingB
         t_end: 1.5,
         free: true,
         relaxation: 1.0,
-        coupling_iterations: iterations,
+        coupling: CouplingIterations::up_to(iterations),
         sway: None,
         lid: None,
         source: PpeSource::DivergenceFree,
@@ -98,10 +98,9 @@ fn gate_opening(update: InterfaceUpdate, tolerance: f64) -> ElasticGateRun {
         t_end: 0.02,
         relaxation: 1.0,
         coupling: CouplingIterations {
-            max_iterations: 40,
             tolerance,
             update,
-            ..CouplingIterations::default()
+            ..CouplingIterations::up_to(40)
         },
         solid: ElasticParams {
             gradient: GradientOrder::Quadratic,

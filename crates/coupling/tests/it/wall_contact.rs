@@ -1,6 +1,7 @@
 //! Contact of a structure with the walls ([`wall_contact_force`](floe_coupling::wall_contact_force)):
 //! a rigid box twice as dense as water, released on the floor of a tank, rests there.
 
+use floe_coupling::CouplingIterations;
 use floe_coupling::cases::{FloatingBox, floating_box};
 use floe_isph::PpeSource;
 
@@ -27,7 +28,7 @@ fn a_heavy_box_rests_on_the_floor() {
         t_end: 1.0,
         free: true,
         relaxation: 1.0,
-        coupling_iterations: 1,
+        coupling: CouplingIterations::default(),
         sway: None,
         lid: None,
         source: PpeSource::DivergenceFree,
