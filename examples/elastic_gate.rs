@@ -5,13 +5,14 @@
 //! another SPH code gives 45.8 mm / 19.6 mm at E = 7.8 MPa.
 //!
 //! ```text
-//! cargo run --release --example elastic_gate -- [N_THICK=3] [E=12e6] [NU=0.4] [T_END=0.4] [RELAXATION=0.3] [OUT_DIR] [ITERATIONS=1] [GRADIENT=linear] [ALPHA=5] [CLAMP=particles] [BASIN=open] [UPDATE=aitken] [TOLERANCE=1e-3]
+//! cargo run --release --example elastic_gate -- [N_THICK=3] [E=12e6] [NU=0.4] [T_END=0.4] [RELAXATION=0.3] [OUT_DIR] [ITERATIONS=1] [GRADIENT=linear] [ALPHA=5] [CLAMP=particles] [BASIN=open] [UPDATE=aitken] [TOLERANCE=1e-3] [VELOCITY=end]
 //! ```
 //! `GRADIENT`, `ALPHA` and `CLAMP` are the gate's reference gradient, hourglass coefficient
 //! and clamp model as in the `hydrostatic_plate` example; `BASIN` the `x` (m) of a wall that
 //! closes the floor for long runs (`open`: the experiment's floor, ending at 0.5 m);
-//! `UPDATE` (`aitken` or `quasi-newton`) and `TOLERANCE` the coupling iterations' interface
-//! update and relative velocity tolerance (`floe_coupling::CouplingIterations`).
+//! `UPDATE` (`aitken` or `quasi-newton`), `TOLERANCE` and `VELOCITY` (`end` or `mean`) the
+//! coupling iterations' interface update, relative velocity tolerance and the structure's
+//! velocity they match (`floe_coupling::CouplingIterations`).
 //! Writes `tip.csv` (t, horizontal and vertical tip displacement, closest approaches; a row
 //! per step, written as the run goes so that a stopped run keeps what it reached),
 //! `checkpoint.bin` (the whole state, every five minutes of wall time and at the end) and

@@ -4,13 +4,15 @@
 //! the same tank.
 //!
 //! ```text
-//! cargo run --release --example floating_box -- [DENSITY_RATIO=0.5] [N_DEPTH=20] [T_END=3] [RELAXATION=1] [OUT_DIR] [ITERATIONS=1] [FREE=1] [RELEASE=0] [BLEND=0] [MAX_DT=inf] [UPDATE=aitken] [TOLERANCE=1e-3]
+//! cargo run --release --example floating_box -- [DENSITY_RATIO=0.5] [N_DEPTH=20] [T_END=3] [RELAXATION=1] [OUT_DIR] [ITERATIONS=1] [FREE=1] [RELEASE=0] [BLEND=0] [MAX_DT=inf] [UPDATE=aitken] [TOLERANCE=1e-3] [VELOCITY=end]
 //! ```
 //! `RELEASE`: whole spacings by which the box starts above its lattice-rounded draft (a
 //! larger first excursion; the water fills the lattice under it). `BLEND`: weight of the
 //! density-invariant part of the PPE source (`PpeSource::Blend`; 0: divergence-free, the
 //! paper's; the paper scene's flume uses 0.05). `MAX_DT`: cap on the step (s; the blended
-//! source's equilibrium depends on it, `FloatingBox::max_dt`).
+//! source's equilibrium depends on it, `FloatingBox::max_dt`). `UPDATE`, `TOLERANCE`,
+//! `VELOCITY`: the coupling iterations' interface update (`aitken` or `quasi-newton`),
+//! relative tolerance and matched velocity (`end` or `mean`; `floe_coupling::CouplingIterations`).
 //! Measured (`InterfacePressure::Renormalised`, issue 6; the reference for the period is
 //! linear potential flow in the same closed tank, `tank_heave`: 0.711 s at ratio 0.5, 0.826 s
 //! at 0.917): with the divergence-free source the draft is within 1.5% of Archimedes from 20

@@ -5,14 +5,16 @@
 //! dry under the same load.
 //!
 //! ```text
-//! cargo run --release --example hydrostatic_plate -- [N_THICK=3,4,6] [RELAXATION=0.2] [T_END=0.5] [OUT_DIR] [ITERATIONS=1] [GRADIENT=linear] [ALPHA=5] [CLAMP=particles] [MAX_DT=inf] [DAMPING=0] [UPDATE=aitken] [TOLERANCE=1e-3]
+//! cargo run --release --example hydrostatic_plate -- [N_THICK=3,4,6] [RELAXATION=0.2] [T_END=0.5] [OUT_DIR] [ITERATIONS=1] [GRADIENT=linear] [ALPHA=5] [CLAMP=particles] [MAX_DT=inf] [DAMPING=0] [UPDATE=aitken] [TOLERANCE=1e-3] [VELOCITY=end]
 //! ```
 //! `N_THICK` is a comma-separated list of particles through the plate; `GRADIENT` the
 //! plate's reference gradient, `linear` or `quadratic` (`floe_elastic::GradientOrder`),
 //! `ALPHA` its hourglass coefficient, `CLAMP` its clamp, `particles` or `face` (the latter
 //! with the quadratic gradient; `floe_elastic::ClampModel`), `MAX_DT` the largest coupled
 //! step (s), `DAMPING` the plate's background damping `γ` in the coupled run (1/s; the first
-//! mode's damping ratio is `γ/(2ω₁)`, `ω₁` = 1692 rad/s). `T_END = 0` relaxes only the dry
+//! mode's damping ratio is `γ/(2ω₁)`, `ω₁` = 1692 rad/s); `UPDATE`, `TOLERANCE` and
+//! `VELOCITY` the coupling iterations' interface update (`aitken` or `quasi-newton`),
+//! relative tolerance and matched velocity (`end` or `mean`; `floe_coupling::CouplingIterations`). `T_END = 0` relaxes only the dry
 //! plate (the solid's own error, in seconds instead of minutes) and writes `dry.csv`.
 //! Otherwise it writes `deflection_<n>.csv` step by step as the run goes (t, mid-span
 //! deflection at the step's end and its mean over the step's solid sub-steps, interface force

@@ -25,7 +25,7 @@ pub mod simulation;
 pub use error::{Error, Module, Result};
 pub use simulation::{
     CONTACT_OMEGA_DT, CouplingIterations, DtLimit, HeatState, InterfacePressure, InterfaceUpdate,
-    Modules, Mooring, Observer, SCALE_BOUNDS, Simulation, SimulationBuilder, SimulationState,
-    Snapshot, SolidState, StepReport, WallSet, WallState, interface_pressure_force,
-    interface_viscous_force, uniform_pressure_scale, wall_contact_force,
+    InterfaceVelocity, Modules, Mooring, Observer, SCALE_BOUNDS, Simulation, SimulationBuilder,
+    SimulationState, Snapshot, SolidState, StepReport, WallSet, WallState,
+    interface_pressure_force, interface_viscous_force, uniform_pressure_scale, wall_contact_force,
 };

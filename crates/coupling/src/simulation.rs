@@ -15,7 +15,7 @@ mod state;
 
 pub use contact::{CONTACT_OMEGA_DT, wall_contact_force};
 use fixed_point::FixedPoint;
-pub use fixed_point::InterfaceUpdate;
+pub use fixed_point::{InterfaceUpdate, InterfaceVelocity};
 pub use interface::{
     InterfacePressure, SCALE_BOUNDS, interface_pressure_force, interface_viscous_force,
     uniform_pressure_scale,
@@ -333,6 +333,9 @@ pub struct CouplingIterations {
     /// How the iterations after the first update the interface velocity (default
     /// [`InterfaceUpdate::Aitken`]).
     pub update: InterfaceUpdate,
+    /// Which velocity of the structures is matched (default
+    /// [`InterfaceVelocity::EndOfStep`]).
+    pub velocity: InterfaceVelocity,
 }
 
 impl CouplingIterations {
@@ -359,6 +362,7 @@ impl Default for CouplingIterations {
             tolerance: 1e-3,
             initial_relaxation: 0.5,
             update: InterfaceUpdate::Aitken,
+            velocity: InterfaceVelocity::EndOfStep,
         }
     }
 }
@@ -1046,7 +1050,18 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
             let (mut x, mut y) = (Vec::new(), Vec::new());
             let (mut r2, mut v2) = (0.0, 0.0);
             for s in &self.solids {
-                for (v, vb) in s.body.velocities().iter().zip(&s.view.velocity) {
+                let b = s.body.as_ref();
+                let mean = |(end, start): (&Vector<D>, &Vector<D>)| (end - start) / dt;
+                let response: Vec<Vector<D>> = match c.velocity {
+                    InterfaceVelocity::EndOfStep => b.velocities().to_vec(),
+                    InterfaceVelocity::StepMean => b
+                        .positions()
+                        .iter()
+                        .zip(&s.view.position)
+                        .map(mean)
+                        .collect(),
+                };
+                for (v, vb) in response.iter().zip(&s.view.velocity) {
                     x.push(*vb);
                     y.push(*v);
                     r2 += (v - vb).norm_squared();

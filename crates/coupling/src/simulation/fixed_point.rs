@@ -24,6 +24,41 @@ pub enum InterfaceUpdate {
     QuasiNewton,
 }
 
+/// Which velocity of the structures the coupling iterations match to the boundary velocity
+/// `v_b` the fluid step saw ([`CouplingIterations`](super::CouplingIterations)): the
+/// response `ṽ` of the fixed point `v_b = ṽ(v_b)`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum InterfaceVelocity {
+    /// The velocity at the step's end, `ṽ = vⁿ⁺¹`.
+    #[default]
+    EndOfStep,
+    /// The mean over the step, `ṽ = (xⁿ⁺¹ − xⁿ)/Δt`: the boundary then moves, over the
+    /// fluid's step, by what the structure's sub-steps moved it. A stiff structure whose
+    /// fastest modes the fluid's step does not resolve has an end-of-step velocity that
+    /// swings with them, and no fixed point is found; their mean over the step is smooth.
+    StepMean,
+}
+
+impl std::str::FromStr for InterfaceVelocity {
+    type Err = String;
+
+    /// `end` or `mean`.
+    ///
+    /// ```
+    /// use floe_coupling::InterfaceVelocity;
+    /// assert_eq!("mean".parse(), Ok(InterfaceVelocity::StepMean));
+    /// assert_eq!("end".parse(), Ok(InterfaceVelocity::EndOfStep));
+    /// assert!("start".parse::<InterfaceVelocity>().is_err());
+    /// ```
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "end" => Ok(Self::EndOfStep),
+            "mean" => Ok(Self::StepMean),
+            _ => Err(format!("'{s}' is not an interface velocity (end or mean)")),
+        }
+    }
+}
+
 impl std::str::FromStr for InterfaceUpdate {
     type Err = String;
 

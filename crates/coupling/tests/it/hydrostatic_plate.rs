@@ -6,7 +6,7 @@
 use floe_coupling::cases::{
     HydrostaticPlate, dry_plate_deflection, fixed_floor_load, hydrostatic_plate,
 };
-use floe_coupling::{CouplingIterations, InterfacePressure};
+use floe_coupling::{CouplingIterations, InterfacePressure, InterfaceUpdate, InterfaceVelocity};
 use floe_elastic::ElasticParams;
 
 /// CI resolution: 3 particles through the plate (Δx = 16.7 mm; 7200 fluid particles),
@@ -76,6 +76,68 @@ fn hydrostatic_plate_mid_span_deflection_matches_plate_theory_and_the_dry_plate(
     assert!(
         coupling.abs() <= 0.01,
         "error against the dry plate {coupling}"
+    );
+}
+
+/// The same plate strongly coupled: no force relaxation (`ω = 1`), no damping, each step
+/// iterated (quasi-Newton, at most 30 iterations, tolerance 1e-3) on the plate's mean
+/// velocity over the step ([`InterfaceVelocity::StepMean`]). Matched on the end-of-step
+/// velocity the iteration finds no fixed point here (the interface force swings by tens of
+/// column weights by 0.12 s with Aitken's update, docs/ARCHITECTURE.md): the plate's first
+/// mode (3.7 ms) is far faster than the fluid's 10 ms step, and its end-of-step velocity
+/// swings with it. Three checks after 0.25 s:
+/// - every step's interface force within 5% of the column's weight (measured 0.994–1.017):
+///   the load is carried at each step, not only on average;
+/// - the mean deflection against plate theory within the issue's 5% (measured +3.76%);
+/// - against the dry plate within 1% as above (measured +0.54%: the mean interface force is
+///   1.006 weights, the load the water's lattice puts on a fixed floor,
+///   [`a_fixed_floor_carries_the_water_column_whatever_the_gap`]'s +0.71%).
+#[test]
+fn strongly_coupled_plate_carries_the_column_at_every_step() {
+    let case = HydrostaticPlate {
+        n_thick: 3,
+        t_end: 0.5,
+        relaxation: 1.0,
+        coupling: CouplingIterations {
+            update: InterfaceUpdate::QuasiNewton,
+            velocity: InterfaceVelocity::StepMean,
+            ..CouplingIterations::up_to(30)
+        },
+        max_dt: f64::INFINITY,
+        solid: ElasticParams::default(),
+    };
+    let run = hydrostatic_plate(&case).unwrap();
+    let late: Vec<f64> = run
+        .samples
+        .iter()
+        .filter(|s| s.t >= 0.25)
+        .map(|s| -s.force_over_weight)
+        .collect();
+    let (low, high) = late
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &f| {
+            (l.min(f), h.max(f))
+        });
+    let mean = run.mean_deflection(0.25, 0.5);
+    let (theory, dry) = (
+        HydrostaticPlate::theory(),
+        dry_plate_deflection(&case).unwrap(),
+    );
+    println!(
+        "strongly coupled: {} steps, {:.1} s; interface force {low:.4} … {high:.4} weights \
+         after 0.25 s; mean deflection {mean:.4e} m, {:+.2}% of theory, {:+.2}% of the dry \
+         plate",
+        run.samples.len(),
+        run.wall_seconds,
+        100.0 * (mean / theory - 1.0),
+        100.0 * (mean / dry - 1.0)
+    );
+    assert!(!late.is_empty());
+    assert!(low >= 0.95 && high <= 1.05, "force {low} … {high} weights");
+    assert!((mean / theory - 1.0).abs() <= 0.05, "against theory {mean}");
+    assert!(
+        (mean / dry - 1.0).abs() <= 0.01,
+        "against the dry plate {mean}"
     );
 }
 
