@@ -194,7 +194,8 @@ impl Scene {
         )?;
         let mut builder = SimulationBuilder::new(isph, fluid)
             .max_dt(self.time.max_dt)
-            .force_relaxation(self.coupling.relaxation);
+            .force_relaxation(self.coupling.relaxation)
+            .coupling_iterations(self.coupling.iterations());
         let mut walls = Vec::new();
         for (name, w) in wall_sets {
             if !w.is_empty() {

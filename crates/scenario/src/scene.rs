@@ -284,7 +284,8 @@ pub enum PlateConstraint {
 #[serde(deny_unknown_fields)]
 pub struct HeatSpec {}
 
-/// `[coupling]`.
+/// `[coupling]`: force relaxation and the strong coupling's iterations
+/// (`floe_coupling::CouplingIterations`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CouplingSpec {
@@ -292,18 +293,99 @@ pub struct CouplingSpec {
     /// `floe_coupling::SimulationBuilder::force_relaxation`).
     #[serde(default = "default_relaxation")]
     pub relaxation: f64,
+    /// Most coupling iterations a step (1: the explicit coupling).
+    #[serde(default = "default_iterations")]
+    pub iterations: usize,
+    /// The iterations' relative velocity tolerance.
+    #[serde(default = "default_tolerance")]
+    pub tolerance: f64,
+    /// The iterations' interface update.
+    #[serde(default)]
+    pub update: UpdateSpec,
+    /// The structures' velocity the iterations match.
+    #[serde(default)]
+    pub velocity: VelocitySpec,
 }
 
 fn default_relaxation() -> f64 {
     1.0
 }
 
+fn default_iterations() -> usize {
+    floe_coupling::CouplingIterations::default().max_iterations
+}
+
+fn default_tolerance() -> f64 {
+    floe_coupling::CouplingIterations::default().tolerance
+}
+
 impl Default for CouplingSpec {
     fn default() -> Self {
         Self {
             relaxation: default_relaxation(),
+            iterations: default_iterations(),
+            tolerance: default_tolerance(),
+            update: UpdateSpec::default(),
+            velocity: VelocitySpec::default(),
         }
     }
+}
+
+impl CouplingSpec {
+    /// The coupling iterations these keys ask for.
+    ///
+    /// ```
+    /// use floe_scenario::scene::{CouplingSpec, UpdateSpec, VelocitySpec};
+    /// let spec = CouplingSpec {
+    ///     iterations: 30,
+    ///     update: UpdateSpec::QuasiNewton,
+    ///     velocity: VelocitySpec::Mean,
+    ///     ..CouplingSpec::default()
+    /// };
+    /// let c = spec.iterations();
+    /// assert_eq!(c.max_iterations, 30);
+    /// assert_eq!(c.update, floe_coupling::InterfaceUpdate::QuasiNewton);
+    /// assert_eq!(c.velocity, floe_coupling::InterfaceVelocity::StepMean);
+    /// ```
+    pub fn iterations(&self) -> floe_coupling::CouplingIterations {
+        floe_coupling::CouplingIterations {
+            max_iterations: self.iterations,
+            tolerance: self.tolerance,
+            update: match self.update {
+                UpdateSpec::Aitken => floe_coupling::InterfaceUpdate::Aitken,
+                UpdateSpec::QuasiNewton => floe_coupling::InterfaceUpdate::QuasiNewton,
+            },
+            velocity: match self.velocity {
+                VelocitySpec::End => floe_coupling::InterfaceVelocity::EndOfStep,
+                VelocitySpec::Mean => floe_coupling::InterfaceVelocity::StepMean,
+            },
+            ..floe_coupling::CouplingIterations::default()
+        }
+    }
+}
+
+/// `[coupling] update`: `"aitken"` (`floe_coupling::InterfaceUpdate::Aitken`) or
+/// `"quasi-newton"` (`InterfaceUpdate::QuasiNewton`, IQN-ILS).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum UpdateSpec {
+    /// Aitken's dynamic relaxation.
+    #[default]
+    Aitken,
+    /// The interface quasi-Newton update.
+    QuasiNewton,
+}
+
+/// `[coupling] velocity`: `"end"` (`floe_coupling::InterfaceVelocity::EndOfStep`) or
+/// `"mean"` (`InterfaceVelocity::StepMean`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum VelocitySpec {
+    /// The structures' velocity at the step's end.
+    #[default]
+    End,
+    /// Their mean velocity over the step.
+    Mean,
 }
 
 /// `[probes]`.
@@ -482,7 +564,10 @@ impl Scene {
                 mooring_damping_ratio: None,
             }],
             heat: Some(HeatSpec {}),
-            coupling: CouplingSpec { relaxation: 0.5 },
+            coupling: CouplingSpec {
+                relaxation: 0.5,
+                ..CouplingSpec::default()
+            },
             probes: Probes {
                 gauges: vec![2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0],
                 pressure: vec![[8.0, 0.6]],
@@ -733,6 +818,14 @@ impl Scene {
             self.coupling.relaxation > 0.0 && self.coupling.relaxation <= 1.0,
             "must be in (0, 1]",
         )?;
+        if self.coupling.iterations == 0 {
+            return Err(Error::invalid(
+                "coupling.iterations",
+                0,
+                "must be >= 1 (1: the explicit coupling)",
+            ));
+        }
+        positive("coupling.tolerance", self.coupling.tolerance)?;
         for (i, &x) in self.probes.gauges.iter().enumerate() {
             check(
                 &format!("probes.gauges[{i}]"),

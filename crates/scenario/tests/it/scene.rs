@@ -39,6 +39,36 @@ fn unknown_keys_are_rejected_with_their_name() {
 }
 
 #[test]
+fn an_unknown_interface_update_names_the_key() {
+    let msg = rejection(&seed().replace("relaxation = 0.5", "update = \"newton\""));
+    assert!(msg.contains("update") && msg.contains("newton"), "{msg}");
+}
+
+/// `[coupling]` iterations reach the simulation: the small tank with up to 30 quasi-Newton
+/// iterations on the step-mean velocity takes more than one iteration a step (its light
+/// plate's velocity changes each step) and converges within the cap.
+#[test]
+fn coupling_iterations_from_the_scene_reach_the_simulation() {
+    let (_, file) = BUNDLED.iter().find(|(n, _)| *n == "small_tank").unwrap();
+    let text = file.replace(
+        "relaxation = 0.5",
+        "relaxation = 1.0\niterations = 30\nupdate = \"quasi-newton\"\nvelocity = \"mean\"",
+    );
+    let scene = Scene::from_toml(&text, "small_tank").unwrap();
+    assert_eq!(scene.coupling.iterations, 30);
+    let mut sim = scene.build().unwrap().simulation;
+    for _ in 0..5 {
+        let report = sim.step().unwrap();
+        assert!(
+            report.coupling_iterations > 1 && report.coupling_iterations < 30,
+            "{} iterations",
+            report.coupling_iterations
+        );
+        assert!(report.coupling_residual <= scene.coupling.tolerance);
+    }
+}
+
+#[test]
 fn non_numeric_and_missing_values_name_the_key() {
     let msg = rejection(&seed().replace("depth = 1.2 ", "depth = \"deep\" "));
     assert!(msg.contains("water.depth"), "{msg}");
@@ -53,7 +83,7 @@ fn non_numeric_and_missing_values_name_the_key() {
 
 #[test]
 fn out_of_range_values_name_key_value_and_rule() {
-    let cases: [(&str, &str, &str); 12] = [
+    let cases: [(&str, &str, &str); 14] = [
         ("length = 16.0", "length = -16.0", "tank.length"),
         ("length = 16.0", "length = 0.0", "tank.length"),
         ("dx = 0.04 ", "dx = 0.0 ", "resolution.dx"),
@@ -74,6 +104,16 @@ fn out_of_range_values_name_key_value_and_rule() {
             "relaxation = 0.5",
             "relaxation = 1.5",
             "coupling.relaxation",
+        ),
+        (
+            "relaxation = 0.5",
+            "relaxation = 0.5\niterations = 0",
+            "coupling.iterations",
+        ),
+        (
+            "relaxation = 0.5",
+            "relaxation = 0.5\ntolerance = -1e-3",
+            "coupling.tolerance",
         ),
         (
             "mooring_period = 10.0",
