@@ -1248,10 +1248,19 @@ pub struct ElasticGate {
     pub solid: ElasticParams<2>,
     /// Closes the floor with a wall at this `x` (m, beyond the gate's `0.105` m) so that the
     /// released water stays in a basin and sloshes back onto the gate, for runs long after
-    /// the gate has opened; `None`: the experiment's open floor, ending at `x = 0.5` m, off
-    /// which the water falls.
+    /// the gate has opened; the basin's walls (its end, the reservoir's left wall and the
+    /// wall above the clamp) then rise to [`BASIN_WALLS`] times the column's height, and the
+    /// basin is the fluid's domain (`FluidParams::domain`: a particle that leaves it ends the
+    /// run with an error). `None`: the experiment's open floor, ending at `x = 0.5` m, off
+    /// which the water falls, and walls `4 Δx` above the column.
     pub basin: Option<f64>,
 }
+
+/// The height of an [`ElasticGate`] basin's walls over the column's (0.14 m). With walls
+/// `4 Δx` above the column (the open case's), the splash off the basin's end wall at 0.5 m
+/// threw a particle over it at t ≈ 0.47 s, which then fell freely beyond the basin and set
+/// the step: at 10 m/s by t = 1.49 s, `Δt` had fallen from 2e-4 s to 4e-5 s.
+pub const BASIN_WALLS: f64 = 4.0;
 
 /// One sample of an [`ElasticGate`] run: the displacement of the gate's free end (mean of
 /// its lowest row of particles).
@@ -1359,8 +1368,15 @@ pub fn elastic_gate_with<'a>(
     let dx = gate_t / case.n_thick as f64;
     let t = 3.0 * dx;
     let clamp_top = gate_l + t;
+    // The walls' top: with a basin, high enough to hold its splash (a droplet over a wall
+    // of the open case's height falls for ever beyond the basin's end and sets the step).
+    let top = if case.basin.is_some() {
+        BASIN_WALLS * height
+    } else {
+        height + 4.0 * dx
+    };
     // The water and its left wall (the tank's right wall is replaced by the gate).
-    let tank = water_tank(width, height, height + 4.0 * dx, dx, false, |_| false)?;
+    let mut tank = water_tank(width, height, top, dx, false, |_| false)?;
     let left: Vec<Vector<2>> = tank
         .walls
         .position
@@ -1374,9 +1390,18 @@ pub fn elastic_gate_with<'a>(
         None => 0.5,
     };
     let wall_end = floor_end + if case.basin.is_some() { t } else { 0.0 };
+    if case.basin.is_some() {
+        // The basin is the fluid's domain: a particle that leaves it is an error.
+        let mut params = tank.isph.params().clone();
+        params.domain = Some((
+            Vector::<2>::new(-t, -t),
+            Vector::<2>::new(wall_end, 2.0 * top),
+        ));
+        tank.isph = tank_solver(tank.kernel, params).map_err(|_| bad("basin", floor_end))?;
+    }
     let mut walls = lattice::fill_region(
         Vector::<2>::new(-t, -t),
-        Vector::<2>::new(wall_end, height + 4.0 * dx),
+        Vector::<2>::new(wall_end, top),
         dx,
         |p| {
             p[1] < 0.0
