@@ -303,15 +303,15 @@ pub struct Snapshot<const D: usize> {
 type ThermalInit = (Box<dyn ThermalMaterial>, Vec<f64>);
 
 /// Strong coupling of the fluid and the structures: each step is taken again from its start
-/// until the structures' end-of-step velocities `ṽ` agree with the boundary velocities `v_b`
-/// the fluid step was given (a Dirichlet–Neumann fixed point on the interface velocity).
-/// Iteration `k` hands the fluid `v_b⁽ᵏ⁾`, computes the interface forces, advances the
-/// structures from the step's start under them and updates
-/// `v_b⁽ᵏ⁺¹⁾ = v_b⁽ᵏ⁾ + ω_k r_k`, `r_k = ṽ⁽ᵏ⁾ − v_b⁽ᵏ⁾`, with Aitken's dynamic relaxation
-/// `ω_k = −ω_{k−1} r_{k−1}·(r_k − r_{k−1}) / |r_k − r_{k−1}|²` (Küttler & Wall 2008; `ω_0` given,
-/// `ω` kept in `(0, 1]`). The first iteration hands the fluid the velocities at the step's
-/// start, so one iteration is the explicit coupling. It stops when
-/// `rms r ≤ tolerance · max(rms ṽ, |g| Δt)` or after `max_iterations`.
+/// until the structures' velocities `ṽ` (at the step's end, or their mean over the step:
+/// [`InterfaceVelocity`]) agree with the boundary velocities `v_b` the fluid step was given
+/// (a Dirichlet–Neumann fixed point on the interface velocity). Iteration `k` hands the
+/// fluid `v_b⁽ᵏ⁾`, computes the interface forces, advances the structures from the step's
+/// start under them and updates `v_b` from `r_k = ṽ⁽ᵏ⁾ − v_b⁽ᵏ⁾` ([`InterfaceUpdate`]: the
+/// first update `v_b + ω_0 r_0`, then Aitken's dynamic relaxation or the quasi-Newton
+/// update). The first iteration hands the fluid the velocities at the step's start, so one
+/// iteration is the explicit coupling. It stops when `rms r ≤ tolerance · max(rms ṽ, |g| Δt)`
+/// or after `max_iterations`.
 ///
 /// An incompressible fluid loads a light structure with its added mass at once: the
 /// explicit coupling amplifies a velocity error by about the added-mass ratio `m_a / m_s`
@@ -319,9 +319,10 @@ type ThermalInit = (Box<dyn ThermalMaterial>, Vec<f64>);
 /// any ratio once `ω` has fallen below about `2 / (1 + m_a/m_s)`, which Aitken's estimate
 /// finds in two iterations for the dominant mode. Measured (`docs/ARCHITECTURE.md`): a
 /// floating box of density 0.2 that the explicit coupling blows up floats in 3 iterations
-/// per step, the elastic gate runs without relaxation in 10; the stiff plate under a 2 m
-/// column (hydrostatic plate, E = 67.5 GPa) does not converge, so keep
-/// [`SimulationBuilder::force_relaxation`] for such bodies.
+/// per step, the elastic gate runs without relaxation in 10 (6–7 with the quasi-Newton
+/// update); the stiff plate under a 2 m column (hydrostatic plate, E = 67.5 GPa) does not
+/// converge on its end-of-step velocity, whose fast modes the fluid's step does not resolve,
+/// and does on its step mean ([`InterfaceVelocity::StepMean`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CouplingIterations {
     /// Most iterations per step (default 1: the explicit coupling).
@@ -1048,26 +1049,25 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
             };
             // x = v_b, y = ṽ over all solid particles, in a fixed order; r = y − x.
             let (mut x, mut y) = (Vec::new(), Vec::new());
-            let (mut r2, mut v2) = (0.0, 0.0);
             for s in &self.solids {
                 let b = s.body.as_ref();
-                let mean = |(end, start): (&Vector<D>, &Vector<D>)| (end - start) / dt;
-                let response: Vec<Vector<D>> = match c.velocity {
-                    InterfaceVelocity::EndOfStep => b.velocities().to_vec(),
-                    InterfaceVelocity::StepMean => b
-                        .positions()
-                        .iter()
-                        .zip(&s.view.position)
-                        .map(mean)
-                        .collect(),
-                };
-                for (v, vb) in response.iter().zip(&s.view.velocity) {
-                    x.push(*vb);
-                    y.push(*v);
-                    r2 += (v - vb).norm_squared();
-                    v2 += v.norm_squared();
+                x.extend_from_slice(&s.view.velocity);
+                match c.velocity {
+                    InterfaceVelocity::EndOfStep => y.extend_from_slice(b.velocities()),
+                    InterfaceVelocity::StepMean => y.extend(
+                        b.positions()
+                            .iter()
+                            .zip(&s.view.position)
+                            .map(|(end, start)| (end - start) / dt),
+                    ),
                 }
             }
+            let r2: f64 = y
+                .iter()
+                .zip(&x)
+                .map(|(v, vb)| (v - vb).norm_squared())
+                .sum();
+            let v2: f64 = y.iter().map(|v| v.norm_squared()).sum();
             let n = x.len().max(1) as f64;
             residual = (r2 / n).sqrt() / (v2 / n).sqrt().max(scale_floor).max(f64::MIN_POSITIVE);
             if residual <= c.tolerance || iterations >= c.max_iterations {

@@ -117,12 +117,12 @@ impl<const D: usize> FixedPoint<D> {
         let r = difference(y, x);
         let (next, omega) = match (self.update, self.last.take()) {
             (_, None) => (
-                self.relaxed(x, &r, self.initial_relaxation),
+                relaxed(x, &r, self.initial_relaxation),
                 self.initial_relaxation,
             ),
             (InterfaceUpdate::Aitken, Some((r_last, _, omega_last))) => {
                 let omega = aitken(&r, &r_last, omega_last).unwrap_or(self.initial_relaxation);
-                (self.relaxed(x, &r, omega), omega)
+                (relaxed(x, &r, omega), omega)
             }
             (InterfaceUpdate::QuasiNewton, Some((r_last, y_last, omega))) => {
                 self.columns
@@ -132,11 +132,6 @@ impl<const D: usize> FixedPoint<D> {
         };
         self.last = Some((r, y.to_vec(), omega));
         next
-    }
-
-    /// `x + ω r`.
-    fn relaxed(&self, x: &[Vector<D>], r: &[Vector<D>], omega: f64) -> Field<D> {
-        x.iter().zip(r).map(|(x, r)| x + r * omega).collect()
     }
 
     /// `y + W c` with `c = argmin |V c + r|₂`, by modified Gram–Schmidt (twice) over the
@@ -186,6 +181,11 @@ impl<const D: usize> FixedPoint<D> {
         }
         next
     }
+}
+
+/// `x + ω r`.
+fn relaxed<const D: usize>(x: &[Vector<D>], r: &[Vector<D>], omega: f64) -> Field<D> {
+    x.iter().zip(r).map(|(x, r)| x + r * omega).collect()
 }
 
 /// Aitken's `ω_k = −ω_{k−1} r_{k−1}·(r_k − r_{k−1}) / |r_k − r_{k−1}|²`, capped at 1;
