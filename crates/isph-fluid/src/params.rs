@@ -96,7 +96,9 @@ pub enum PressureGradient {
 /// Fickian particle shifting (Lind et al. 2012; Skillen et al. 2013):
 /// `δr_i = -C h |u_i| Δt ∇C_i`, `∇C_i = Σ_j V_j (1 + 0.2 (W_ij/W(Δx))⁴) ∇_i W_ij` over fluid
 /// and boundary particles, its component along the surface normal removed near a free
-/// surface, limited to `max_shift · h` per step; velocities are corrected to first order,
+/// surface and, within 0.75 Δx of a boundary particle, its component towards that particle
+/// along the boundary's normal (the boundary's pull on `∇C` weakens so close; see
+/// `docs/ARCHITECTURE.md`), limited to `max_shift · h` per step; velocities are corrected to first order,
 /// `u_i += (∇u)_i δr_i`, with `∇u` the corrected gradient over the fluid only, and the
 /// corrected velocity kept within the range of the neighbours' velocities (each component).
 /// The velocity correction re-samples the fluid's own velocity field at the shifted

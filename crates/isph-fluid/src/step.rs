@@ -7,6 +7,16 @@ use floe_kernel::{CellGrid, Kernel, Matrix, NeighbourList, ParticleSet, Periodic
 use rayon::prelude::*;
 use std::time::Instant;
 
+/// Particle shifting moves no fluid particle closer than this many spacings to a boundary
+/// particle towards it, along the boundary's normal (0.5: the closest the no-penetration
+/// safeguard lets fluid come; 1: the spacing of a lattice at rest). So close, the shift's
+/// `∇C` is unreliable: the boundary particle's pull on it weakens as the fluid particle comes
+/// within the kernel gradient's peak (`2h/3` for the cubic spline), so that water pressed
+/// against a wall was shifted further in, held there at half a spacing by the safeguard,
+/// and given an extrapolated velocity by the shift's velocity correction at every step (see
+/// `Shifting`).
+const WALL_SHIFT_DISTANCE: f64 = 0.75;
+
 /// The fluid's state: its particles with the fields the projection produces.
 #[derive(Debug, Clone)]
 pub struct Fluid<const D: usize> {
@@ -819,161 +829,6 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
         Ok(())
     }
 
-    /// Keeps fluid particles out of boundaries: a fluid particle closer than `Δx` to a
-    /// boundary particle (the nearest one over all boundaries decides) loses the velocity
-    /// component with which it approaches it along the boundary's normal, and is
-    /// moved back to half a spacing in front of the boundary particle if it has passed that
-    /// plane (the boundary's surface). Two passes: a particle pushed out of one boundary
-    /// towards another (water between a floe and a wall) is pushed out of that one too where
-    /// the gap leaves room. A safeguard for particles the pressure cannot hold back —
-    /// free-surface (Dirichlet) particles sliding along a floor at a surge front; inactive
-    /// for fluid at rest.
-    ///
-    /// With `velocities` false only positions are corrected (see
-    /// [`push_out_of_moved_boundaries`](Self::push_out_of_moved_boundaries)).
-    fn keep_out_of_boundaries(
-        &mut self,
-        fluid: &mut Fluid<D>,
-        boundaries: &[Boundary<'_, D>],
-        velocities: bool,
-    ) -> Result<()> {
-        let k = &self.kernel;
-        let periodicity = self.periodicity;
-        for (b, w) in boundaries.iter().zip(self.walls.iter_mut()) {
-            let p = b.particles;
-            // Normals n_w = -Σ V ∇W over the boundary's own particles, at its current position;
-            // kept while the boundary has neither moved nor been binned again.
-            let (at, volumes) = &w.normal_at;
-            if *at == p.position
-                && volumes.len() == p.len()
-                && volumes.iter().enumerate().all(|(j, &v)| v == p.volume(j))
-            {
-                continue;
-            }
-            w.grid.neighbours_within(&mut w.within);
-            w.normal.clear();
-            w.normal.resize(p.len(), Vector::zeros());
-            let pairs = Pairs::new(&p.position, &p.position, &w.within, &periodicity)?;
-            pairs.gather(&mut w.normal, |_, j, rij, r| {
-                rij * (-p.volume(j) * k.grad_factor(r))
-            })?;
-            for n in w.normal.iter_mut() {
-                let len = n.norm();
-                *n = if len > 0.0 { *n / len } else { Vector::zeros() };
-            }
-            w.normal_at.0.clone_from(&p.position);
-            p.volumes_into(&mut w.normal_at.1);
-        }
-        let walls = &self.walls;
-        // The nearest boundary particle (boundary, particle, displacement from it) of a fluid
-        // particle at `x` among its neighbour lists of the step.
-        let nearest = |i: usize, x: &Vector<D>| {
-            let mut best: Option<(usize, usize, Vector<D>)> = None;
-            for (s, (b, w)) in boundaries.iter().zip(walls).enumerate() {
-                let p = b.particles;
-                for &j in w.fluid_to_wall.neighbours(i) {
-                    let j = j as usize;
-                    let d = periodicity.displacement(x, &p.position[j]);
-                    if best.is_none_or(|(_, _, e)| d.norm_squared() < e.norm_squared()) {
-                        best = Some((s, j, d));
-                    }
-                }
-            }
-            best
-        };
-        for _pass in 0..2 {
-            fluid
-                .particles
-                .position
-                .par_iter_mut()
-                .zip(fluid.particles.velocity.par_iter_mut())
-                .enumerate()
-                .for_each(|(i, (x, u))| {
-                    let Some((s, j, d)) = nearest(i, x) else {
-                        return;
-                    };
-                    let p = boundaries[s].particles;
-                    let spacing = p.volume(j).powf(1.0 / D as f64);
-                    let n = walls[s].normal[j];
-                    if d.norm() >= spacing || n == Vector::<D>::zeros() {
-                        return;
-                    }
-                    let vn = (*u - p.velocity[j]).dot(&n);
-                    if velocities && vn < 0.0 {
-                        *u -= n * vn;
-                    }
-                    let depth = d.dot(&n);
-                    if depth < 0.5 * spacing {
-                        *x += n * (0.5 * spacing - depth);
-                    }
-                });
-        }
-        Ok(())
-    }
-
-    /// Moves fluid particles back out of boundaries that moved after the last
-    /// [`step`](Self::step): a fluid particle within `Δx` of its nearest boundary particle
-    /// (over all boundaries, among the last step's neighbour lists) and less than half a
-    /// spacing in front of it along the boundary's normal is moved back to half a spacing,
-    /// in two passes; velocities are left to the next pressure solve. For structures that
-    /// advance after the fluid (the coupling's step 4), called with them at their
-    /// end-of-step positions: the step's own no-penetration safeguard
-    /// ([`FluidParams::no_penetration`](crate::FluidParams::no_penetration)) saw them where
-    /// they were at its start. The last step's lists reach the kernel's support, so they hold
-    /// every boundary particle within `Δx` while fluid and boundary moved less than the
-    /// support less `Δx` relative to each other over the step (the step's Courant limit keeps
-    /// them far below).
-    ///
-    /// ```
-    /// use floe_isph::{Boundary, ConjugateGradient, cases::tank_at_rest};
-    ///
-    /// let (mut isph, mut fluid, mut walls) =
-    ///     tank_at_rest::<2>(0.1, 0.05, 5, Box::new(ConjugateGradient::default())).unwrap();
-    /// let dx = 0.01;
-    /// let mut pressure = vec![0.0; walls.len()];
-    /// let dt = isph.stable_dt(&fluid);
-    /// let mut b = [Boundary { particles: &walls, acceleration: None, pressure: &mut pressure }];
-    /// isph.step(&mut fluid, &mut b, dt).unwrap();
-    /// // The tank rises by 0.6 Δx after the step: its floor overruns the lowest water.
-    /// for x in &mut walls.position {
-    ///     x[1] += 0.6 * dx;
-    /// }
-    /// let closest = |fluid: &floe_isph::Fluid<2>| {
-    ///     fluid.particles.position.iter()
-    ///         .flat_map(|x| walls.position.iter().map(move |w| (x - w).norm()))
-    ///         .fold(f64::INFINITY, f64::min)
-    /// };
-    /// assert!(closest(&fluid) < 0.45 * dx);
-    /// let b = [Boundary { particles: &walls, acceleration: None, pressure: &mut pressure }];
-    /// isph.push_out_of_moved_boundaries(&mut fluid, &b).unwrap();
-    /// assert!(closest(&fluid) >= 0.5 * dx * (1.0 - 1e-12), "{}", closest(&fluid));
-    /// // Sets other than the last step's are refused.
-    /// assert!(isph.push_out_of_moved_boundaries(&mut fluid, &[]).is_err());
-    /// ```
-    ///
-    /// # Errors
-    /// [`Error::InvalidParameter`] if `boundaries` or `fluid` are not the sets of the last
-    /// step (another number of sets or of particles); a neighbour-search error.
-    pub fn push_out_of_moved_boundaries(
-        &mut self,
-        fluid: &mut Fluid<D>,
-        boundaries: &[Boundary<'_, D>],
-    ) -> Result<()> {
-        let n = fluid.particles.len();
-        let same = boundaries.len() == self.walls.len()
-            && boundaries.iter().zip(&self.walls).all(|(b, w)| {
-                w.fluid_to_wall.len() == n && w.wall_to_fluid.len() == b.particles.len()
-            });
-        if !same {
-            return Err(Error::InvalidParameter {
-                name: "boundaries",
-                value: boundaries.len() as f64,
-                rule: "must be the fluid and boundary sets of the last step, with as many particles",
-            });
-        }
-        self.keep_out_of_boundaries(fluid, boundaries, false)
-    }
-
     /// Fickian particle shifting with free-surface correction and first-order velocity
     /// correction (see [`Shifting`](crate::Shifting)), on the neighbour lists of `r*`.
     fn shift(
@@ -983,6 +838,7 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
         dt: f64,
         shifting: crate::Shifting,
     ) -> Result<()> {
+        self.boundary_normals(boundaries)?;
         let n = fluid.particles.len();
         let k = &self.kernel;
         let h = k.h();
@@ -1015,6 +871,7 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
         let limit = shifting.max_shift * h;
         let periodicity = self.periodicity;
         let (fs, normal, list) = (&fluid.free_surface, &self.normal, &self.list);
+        let walls = &self.walls;
         let shifts: Vec<Vector<D>> = (0..n)
             .into_par_iter()
             .map(|i| {
@@ -1031,6 +888,14 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
                     let nrm = normal[i];
                     dr -= nrm * nrm.dot(&dr);
                 }
+                contact::no_shift_towards(
+                    walls,
+                    boundaries,
+                    &periodicity,
+                    WALL_SHIFT_DISTANCE,
+                    (i, &x[i]),
+                    &mut dr,
+                );
                 let len = dr.norm();
                 if len > limit {
                     dr *= limit / len;
@@ -1146,5 +1011,6 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
     }
 }
 
+mod contact;
 mod state;
 pub use state::IsphState;

@@ -14,7 +14,9 @@ use floe_coupling::cases::{floating_box, sloshing_tank};
 ///   pressure solve and the coupling iterations converge);
 /// - no speed exceeds that of a fall from the lid to the floor, `√(2 g h_lid)`, plus twice
 ///   the tank's speed amplitude `A ω` (the fastest the walls can throw a particle back):
-///   3.1 m/s. A blow-up passes it by orders of magnitude; the flow measured 2.9 m/s;
+///   3.1 m/s. A blow-up passes it by orders of magnitude; the flow measured 3.10 m/s
+///   (2.60 m/s before shifting stopped moving water towards boundary particles within
+///   0.75 Δx: the flow is chaotic, and that changed its course);
 /// - Newton's third law holds for the interface forces to round-off.
 ///
 /// And the case is as hard as it claims: the water reaches the lid (its highest particle
@@ -31,11 +33,13 @@ use floe_coupling::cases::{floating_box, sloshing_tank};
 /// a particle exactly half a spacing in front of its nearest boundary particle, which makes
 /// its distance from every boundary particle at least that; a particle it missed (not in
 /// the step's lists, squeezed between two bodies beyond two passes) fails it. Beyond these
-/// 10 periods it does not hold everywhere: over 50 (example `sloshing_tank`) 26 of 12 669
-/// steps come closer, down to 0.34 Δx — water caught between the plate and a wall the plate
-/// has come within one spacing of, which no position can keep half a spacing from both, and
-/// jets at the lid's corners; one jet there also passes the speed bound (4.1 m/s at
-/// t = 12.4–12.6 s; 2.9 m/s without the end-of-step pass).
+/// 10 periods it does not hold everywhere: over 50 (example `sloshing_tank -- 0.025 10 50`)
+/// 2 of 8 800 steps come closer, down to 0.345 Δx (12 of 12 434, down to 0.289 Δx, before
+/// the shifting change above) — water caught between the plate and a wall the plate has come
+/// within one spacing of (0.97–1.00 Δx at those steps), which no position can keep half a
+/// spacing from both. Other trajectories of this chaotic flow (the same code with more
+/// safeguard passes, or with a shifting rule on the nearest boundary particle only) met such
+/// a squeeze within the 10 periods: 0.41–0.49 Δx.
 #[test]
 fn a_resonantly_sloshing_tank_with_a_floating_plate_stays_stable_for_ten_periods() {
     let (amplitude, periods) = (0.025, 10.0);

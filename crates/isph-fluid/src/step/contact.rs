@@ -1,0 +1,244 @@
+//! Fluid particles against boundary particles: the boundaries' normals, a fluid particle's
+//! nearest boundary particle, the no-penetration safeguard
+//! ([`FluidParams::no_penetration`](crate::FluidParams::no_penetration)) and the wall
+//! condition of particle shifting.
+
+use super::{Boundary, BoundaryLists, Fluid, Isph};
+use crate::{Error, Result};
+use floe_kernel::operators::Pairs;
+use floe_kernel::{Kernel, Periodicity, Vector};
+use rayon::prelude::*;
+
+/// The most passes of the no-penetration safeguard in one call
+/// ([`Isph::keep_out_of_boundaries`]): a second pass pushes water that the first pushed out
+/// of one body out of another beside it. More passes help no squeeze for certain: water
+/// between a plate and a wall less than a spacing apart has no position half a spacing
+/// from both, and eight passes and two met such squeezes at different steps of the
+/// (chaotic) sloshing tank (`crates/coupling/tests/it/sloshing.rs`).
+const SAFEGUARD_PASSES: usize = 2;
+
+/// A fluid particle closer to a boundary particle than that particle's spacing
+/// `Δx = V^(1/D)`, with the nearest such particle over all boundaries.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Contact<const D: usize> {
+    /// The boundary particle's unit normal, out of the boundary (never zero).
+    pub normal: Vector<D>,
+    /// How far the fluid particle is in front of the boundary particle along `normal`.
+    pub depth: f64,
+    /// The boundary particle's spacing `Δx`.
+    pub spacing: f64,
+    /// The boundary particle's velocity.
+    pub velocity: Vector<D>,
+}
+
+/// The [`Contact`] of fluid particle `i`, now at `x`, with the nearest boundary particle
+/// among its neighbour lists of the step, if that one is closer than its spacing and has a
+/// normal (see [`Isph::boundary_normals`]).
+pub(super) fn contact<const D: usize>(
+    walls: &[BoundaryLists<D>],
+    boundaries: &[Boundary<'_, D>],
+    periodicity: &Periodicity<D>,
+    i: usize,
+    x: &Vector<D>,
+) -> Option<Contact<D>> {
+    let mut best: Option<(usize, usize, Vector<D>)> = None;
+    for (s, (b, w)) in boundaries.iter().zip(walls).enumerate() {
+        let p = b.particles;
+        for &j in w.fluid_to_wall.neighbours(i) {
+            let j = j as usize;
+            let d = periodicity.displacement(x, &p.position[j]);
+            if best.is_none_or(|(_, _, e)| d.norm_squared() < e.norm_squared()) {
+                best = Some((s, j, d));
+            }
+        }
+    }
+    let (s, j, d) = best?;
+    let p = boundaries[s].particles;
+    let spacing = p.volume(j).powf(1.0 / D as f64);
+    let normal = walls[s].normal[j];
+    if d.norm() >= spacing || normal == Vector::<D>::zeros() {
+        return None;
+    }
+    Some(Contact {
+        normal,
+        depth: d.dot(&normal),
+        spacing,
+        velocity: p.velocity[j],
+    })
+}
+
+/// Takes out of a shift `dr` of fluid particle `i`, now at `x`, each component towards a
+/// boundary particle closer than `reach` of its spacings (among the particle's neighbour
+/// lists of the step), along that boundary particle's normal: squeezed between two bodies, it
+/// can only be shifted out along the gap.
+pub(super) fn no_shift_towards<const D: usize>(
+    walls: &[BoundaryLists<D>],
+    boundaries: &[Boundary<'_, D>],
+    periodicity: &Periodicity<D>,
+    reach: f64,
+    (i, x): (usize, &Vector<D>),
+    dr: &mut Vector<D>,
+) {
+    for (b, w) in boundaries.iter().zip(walls) {
+        let p = b.particles;
+        for &j in w.fluid_to_wall.neighbours(i) {
+            let j = j as usize;
+            let d = periodicity.displacement(x, &p.position[j]);
+            let normal = w.normal[j];
+            if d.norm_squared() >= (reach * reach) * p.volume(j).powf(2.0 / D as f64) {
+                continue;
+            }
+            let towards = dr.dot(&normal);
+            if towards < 0.0 {
+                *dr -= normal * towards;
+            }
+        }
+    }
+}
+
+impl<K: Kernel<D>, const D: usize> Isph<K, D> {
+    /// Each boundary particle's unit normal `n_w = -Σ V ∇W / |…|` over the boundary's own
+    /// particles, at its current position (zero where the sum vanishes); kept while the
+    /// boundary has neither moved nor changed its volumes.
+    pub(super) fn boundary_normals(&mut self, boundaries: &[Boundary<'_, D>]) -> Result<()> {
+        let k = &self.kernel;
+        let periodicity = self.periodicity;
+        for (b, w) in boundaries.iter().zip(self.walls.iter_mut()) {
+            let p = b.particles;
+            let (at, volumes) = &w.normal_at;
+            if *at == p.position
+                && volumes.len() == p.len()
+                && volumes.iter().enumerate().all(|(j, &v)| v == p.volume(j))
+            {
+                continue;
+            }
+            w.grid.neighbours_within(&mut w.within);
+            w.normal.clear();
+            w.normal.resize(p.len(), Vector::zeros());
+            let pairs = Pairs::new(&p.position, &p.position, &w.within, &periodicity)?;
+            pairs.gather(&mut w.normal, |_, j, rij, r| {
+                rij * (-p.volume(j) * k.grad_factor(r))
+            })?;
+            for n in w.normal.iter_mut() {
+                let len = n.norm();
+                *n = if len > 0.0 { *n / len } else { Vector::zeros() };
+            }
+            w.normal_at.0.clone_from(&p.position);
+            p.volumes_into(&mut w.normal_at.1);
+        }
+        Ok(())
+    }
+
+    /// Keeps fluid particles out of boundaries: a fluid particle in [`Contact`] with a
+    /// boundary particle (closer than its spacing `Δx`; the nearest one over all boundaries
+    /// decides) loses the velocity component with which it approaches it along the
+    /// boundary's normal, and is moved back to half a spacing in front of the boundary
+    /// particle if it has passed that plane (the boundary's surface). Passes until none
+    /// moves, at most [`SAFEGUARD_PASSES`]: a particle pushed out of one boundary towards
+    /// another (water between a floe and a wall) is pushed out of that one too where the gap
+    /// leaves room. A safeguard for particles the
+    /// pressure cannot hold back — free-surface (Dirichlet) particles sliding along a floor
+    /// at a surge front; inactive for fluid at rest.
+    ///
+    /// With `velocities` false only positions are corrected (see
+    /// [`push_out_of_moved_boundaries`](Self::push_out_of_moved_boundaries)).
+    pub(super) fn keep_out_of_boundaries(
+        &mut self,
+        fluid: &mut Fluid<D>,
+        boundaries: &[Boundary<'_, D>],
+        velocities: bool,
+    ) -> Result<()> {
+        self.boundary_normals(boundaries)?;
+        let (walls, periodicity) = (&self.walls, &self.periodicity);
+        for _pass in 0..SAFEGUARD_PASSES {
+            let moved = fluid
+                .particles
+                .position
+                .par_iter_mut()
+                .zip(fluid.particles.velocity.par_iter_mut())
+                .enumerate()
+                .map(|(i, (x, u))| {
+                    let Some(c) = contact(walls, boundaries, periodicity, i, x) else {
+                        return 0_usize;
+                    };
+                    let vn = (*u - c.velocity).dot(&c.normal);
+                    if velocities && vn < 0.0 {
+                        *u -= c.normal * vn;
+                    }
+                    if c.depth < 0.5 * c.spacing {
+                        *x += c.normal * (0.5 * c.spacing - c.depth);
+                        return 1;
+                    }
+                    0
+                })
+                .sum::<usize>();
+            if moved == 0 {
+                break;
+            }
+        }
+        Ok(())
+    }
+
+    /// Moves fluid particles back out of boundaries that moved after the last
+    /// [`step`](Self::step): a fluid particle within `Δx` of its nearest boundary particle
+    /// (over all boundaries, among the last step's neighbour lists) and less than half a
+    /// spacing in front of it along the boundary's normal is moved back to half a spacing,
+    /// in two passes; velocities are left to the next pressure solve. For structures that
+    /// advance after the fluid (the coupling's step 4), called with them at their
+    /// end-of-step positions: the step's own no-penetration safeguard
+    /// ([`FluidParams::no_penetration`](crate::FluidParams::no_penetration)) saw them where
+    /// they were at its start. The last step's lists reach the kernel's support, so they hold
+    /// every boundary particle within `Δx` while fluid and boundary moved less than the
+    /// support less `Δx` relative to each other over the step (the step's Courant limit keeps
+    /// them far below).
+    ///
+    /// ```
+    /// use floe_isph::{Boundary, ConjugateGradient, cases::tank_at_rest};
+    ///
+    /// let (mut isph, mut fluid, mut walls) =
+    ///     tank_at_rest::<2>(0.1, 0.05, 5, Box::new(ConjugateGradient::default())).unwrap();
+    /// let dx = 0.01;
+    /// let mut pressure = vec![0.0; walls.len()];
+    /// let dt = isph.stable_dt(&fluid);
+    /// let mut b = [Boundary { particles: &walls, acceleration: None, pressure: &mut pressure }];
+    /// isph.step(&mut fluid, &mut b, dt).unwrap();
+    /// // The tank rises by 0.6 Δx after the step: its floor overruns the lowest water.
+    /// for x in &mut walls.position {
+    ///     x[1] += 0.6 * dx;
+    /// }
+    /// let closest = |fluid: &floe_isph::Fluid<2>| {
+    ///     fluid.particles.position.iter()
+    ///         .flat_map(|x| walls.position.iter().map(move |w| (x - w).norm()))
+    ///         .fold(f64::INFINITY, f64::min)
+    /// };
+    /// assert!(closest(&fluid) < 0.45 * dx);
+    /// let b = [Boundary { particles: &walls, acceleration: None, pressure: &mut pressure }];
+    /// isph.push_out_of_moved_boundaries(&mut fluid, &b).unwrap();
+    /// assert!(closest(&fluid) >= 0.5 * dx * (1.0 - 1e-12), "{}", closest(&fluid));
+    /// // Sets other than the last step's are refused.
+    /// assert!(isph.push_out_of_moved_boundaries(&mut fluid, &[]).is_err());
+    /// ```
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] if `boundaries` or `fluid` are not the sets of the last
+    /// step (another number of sets or of particles); a neighbour-search error.
+    pub fn push_out_of_moved_boundaries(
+        &mut self,
+        fluid: &mut Fluid<D>,
+        boundaries: &[Boundary<'_, D>],
+    ) -> Result<()> {
+        let n = fluid.particles.len();
+        let same = boundaries.len() == self.walls.len()
+            && boundaries.iter().zip(&self.walls).all(|(b, w)| {
+                w.fluid_to_wall.len() == n && w.wall_to_fluid.len() == b.particles.len()
+            });
+        if !same {
+            return Err(Error::InvalidParameter {
+                name: "boundaries",
+                value: boundaries.len() as f64,
+                rule: "must be the fluid and boundary sets of the last step, with as many particles",
+            });
+        }
+        self.keep_out_of_boundaries(fluid, boundaries, false)
+    }
+}
