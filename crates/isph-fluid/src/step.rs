@@ -7,16 +7,6 @@ use floe_kernel::{CellGrid, Kernel, Matrix, NeighbourList, ParticleSet, Periodic
 use rayon::prelude::*;
 use std::time::Instant;
 
-/// Particle shifting moves no fluid particle closer than this many spacings to a boundary
-/// particle towards it, along the boundary's normal (0.5: the closest the no-penetration
-/// safeguard lets fluid come; 1: the spacing of a lattice at rest). So close, the shift's
-/// `∇C` is unreliable: the boundary particle's pull on it weakens as the fluid particle comes
-/// within the kernel gradient's peak (`2h/3` for the cubic spline), so that water pressed
-/// against a wall was shifted further in, held there at half a spacing by the safeguard,
-/// and given an extrapolated velocity by the shift's velocity correction at every step (see
-/// `Shifting`).
-const WALL_SHIFT_DISTANCE: f64 = 0.75;
-
 /// The fluid's state: its particles with the fields the projection produces.
 #[derive(Debug, Clone)]
 pub struct Fluid<const D: usize> {
@@ -888,14 +878,7 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
                     let nrm = normal[i];
                     dr -= nrm * nrm.dot(&dr);
                 }
-                contact::no_shift_towards(
-                    walls,
-                    boundaries,
-                    &periodicity,
-                    WALL_SHIFT_DISTANCE,
-                    (i, &x[i]),
-                    &mut dr,
-                );
+                contact::no_shift_towards(walls, boundaries, &periodicity, i, &x[i], &mut dr);
                 let len = dr.norm();
                 if len > limit {
                     dr *= limit / len;

@@ -17,10 +17,20 @@ use rayon::prelude::*;
 /// (chaotic) sloshing tank (`crates/coupling/tests/it/sloshing.rs`).
 const SAFEGUARD_PASSES: usize = 2;
 
+/// Particle shifting moves no fluid particle closer than this many spacings to a boundary
+/// particle towards it, along the boundary's normal (0.5: the closest the no-penetration
+/// safeguard lets fluid come; 1: the spacing of a lattice at rest). So close, the shift's
+/// `∇C` is unreliable: the boundary particle's pull on it weakens as the fluid particle comes
+/// within the kernel gradient's peak (`2h/3` for the cubic spline), so that water pressed
+/// against a wall was shifted further in, held there at half a spacing by the safeguard,
+/// and given an extrapolated velocity by the shift's velocity correction at every step (see
+/// `Shifting`).
+const WALL_SHIFT_DISTANCE: f64 = 0.75;
+
 /// A fluid particle closer to a boundary particle than that particle's spacing
 /// `Δx = V^(1/D)`, with the nearest such particle over all boundaries.
 #[derive(Debug, Clone, Copy)]
-pub(super) struct Contact<const D: usize> {
+struct Contact<const D: usize> {
     /// The boundary particle's unit normal, out of the boundary (never zero).
     pub normal: Vector<D>,
     /// How far the fluid particle is in front of the boundary particle along `normal`.
@@ -34,7 +44,7 @@ pub(super) struct Contact<const D: usize> {
 /// The [`Contact`] of fluid particle `i`, now at `x`, with the nearest boundary particle
 /// among its neighbour lists of the step, if that one is closer than its spacing and has a
 /// normal (see [`Isph::boundary_normals`]).
-pub(super) fn contact<const D: usize>(
+fn contact<const D: usize>(
     walls: &[BoundaryLists<D>],
     boundaries: &[Boundary<'_, D>],
     periodicity: &Periodicity<D>,
@@ -68,17 +78,18 @@ pub(super) fn contact<const D: usize>(
 }
 
 /// Takes out of a shift `dr` of fluid particle `i`, now at `x`, each component towards a
-/// boundary particle closer than `reach` of its spacings (among the particle's neighbour
-/// lists of the step), along that boundary particle's normal: squeezed between two bodies, it
-/// can only be shifted out along the gap.
+/// boundary particle closer than [`WALL_SHIFT_DISTANCE`] of its spacings (among the
+/// particle's neighbour lists of the step), along that boundary particle's normal: squeezed
+/// between two bodies, it can only be shifted out along the gap.
 pub(super) fn no_shift_towards<const D: usize>(
     walls: &[BoundaryLists<D>],
     boundaries: &[Boundary<'_, D>],
     periodicity: &Periodicity<D>,
-    reach: f64,
-    (i, x): (usize, &Vector<D>),
+    i: usize,
+    x: &Vector<D>,
     dr: &mut Vector<D>,
 ) {
+    let reach = WALL_SHIFT_DISTANCE;
     for (b, w) in boundaries.iter().zip(walls) {
         let p = b.particles;
         for &j in w.fluid_to_wall.neighbours(i) {
