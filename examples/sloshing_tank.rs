@@ -7,8 +7,10 @@
 //! ```text
 //! cargo run --release --example sloshing_tank -- [AMPLITUDE=0.025] [N_DEPTH=15] [PERIODS=100] [OUT_DIR]
 //! ```
-//! Writes `sloshing.csv` (t, closest approach over Δx, highest fluid particle, largest fluid
-//! and plate speeds, height of the plate's bottom) and `summary.csv`.
+//! Writes `sloshing.csv` (t, closest approaches over Δx, highest fluid particle, largest fluid
+//! and plate speeds, heights of the plate's bottom and centre, the vertical interface and
+//! wall-contact forces on the plate over its weight, the coupling iterations and their last
+//! residual) and `summary.csv`.
 
 mod common;
 
@@ -47,10 +49,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     );
     common::write_csv(
         &out.join("sloshing.csv"),
-        "t,fluid_wall_gap,fluid_plate_gap,plate_wall_gap,crest,max_fluid_speed,plate_speed,plate_bottom",
+        "t,fluid_wall_gap,fluid_plate_gap,plate_wall_gap,crest,max_fluid_speed,plate_speed,plate_bottom,\
+         plate_centre,fluid_force_over_weight,contact_over_weight,coupling_iterations,coupling_residual",
         run.samples.iter().map(|s| {
             format!(
-                "{:.6},{:.4},{:.4},{:.4},{:.5},{:.4},{:.4},{:.5}",
+                "{:.6},{:.4},{:.4},{:.4},{:.5},{:.4},{:.4},{:.5},{:.5},{:.4},{:.4},{},{:.2e}",
                 s.t,
                 s.gaps.fluid_wall,
                 s.gaps.fluid_solid,
@@ -58,7 +61,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 s.crest,
                 s.max_speed,
                 s.box_speed,
-                s.bottom
+                s.bottom,
+                s.centre,
+                s.force_over_weight,
+                s.contact_over_weight,
+                s.coupling.0,
+                s.coupling.1
             )
         }),
     )?;
