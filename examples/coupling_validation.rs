@@ -130,6 +130,7 @@ fn box_case(ratio: f64, n_depth: usize, t_end: f64, release: u32, blend: f64) ->
         coupling: CouplingIterations::default(),
         sway: None,
         lid: None,
+        cavitation_pressure: f64::NEG_INFINITY,
         source: PpeSource::with_density_weight(blend),
         max_dt: if blend > 0.0 {
             BLEND_MAX_DT

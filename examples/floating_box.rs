@@ -65,6 +65,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         coupling,
         sway: None,
         lid: None,
+        cavitation_pressure: f64::NEG_INFINITY,
         source: PpeSource::with_density_weight(blend),
         max_dt,
     };

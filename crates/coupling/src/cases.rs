@@ -9,7 +9,10 @@ use floe_elastic::{
     Constraint, ElasticBody, ElasticParams, HarmonicTranslation, Material, RigidBody,
     SaintVenantKirchhoff, Structure,
 };
-use floe_isph::{ArtificialViscosity, ConjugateGradient, Fluid, FluidParams, Isph, PpeSource};
+use floe_isph::{
+    ArtificialViscosity, CAVITATION_PRESSURE, ConjugateGradient, Fluid, FluidParams, Isph,
+    PpeSource,
+};
 use floe_kernel::{
     CellGrid, CubicSpline, Kernel, NeighbourList, ParticleSet, Periodicity, Vector, lattice,
 };
@@ -58,6 +61,10 @@ pub struct FloatingBox {
     /// Height of a lid that closes the tank (three wall layers above it; a multiple of the
     /// spacing). `None`: an open tank, its walls up to `depth + box height + 4 Δx`.
     pub lid: Option<f64>,
+    /// The fluid's cavitation limit (Pa, gauge; [`FluidParams::cavitation_pressure`]):
+    /// `f64::NEG_INFINITY` for none (the fluid's default), [`CAVITATION_PRESSURE`] for water
+    /// at 20 °C (the sloshing tank: water caught in a slot between the plate and a wall).
+    pub cavitation_pressure: f64,
     /// The fluid's PPE source ([`Tank::with_source`]): `PpeSource::DivergenceFree` (the
     /// paper's), or the paper scene's `PpeSource::Blend(0.05)`, whose density memory
     /// removes a spurious particle-scale stiffness from the small-amplitude heave.
@@ -307,15 +314,47 @@ impl Tank {
     /// # Errors
     /// [`Error::InvalidParameter`](crate::Error) naming the source blend if the fluid's
     /// parameter check refuses it (a blend outside `[0, 1]`).
-    pub fn with_source(mut self, source: PpeSource) -> Result<Self> {
+    pub fn with_source(self, source: PpeSource) -> Result<Self> {
+        self.with_params(
+            |p| p.source = source,
+            "source blend",
+            source.density_weight(),
+        )
+    }
+
+    /// The same tank with the cavitation limit `pressure` (Pa, gauge;
+    /// [`FluidParams::cavitation_pressure`]).
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`](crate::Error) naming the limit if it is not a tension.
+    pub fn with_cavitation(self, pressure: f64) -> Result<Self> {
+        self.with_params(
+            |p| p.cavitation_pressure = pressure,
+            "cavitation_pressure",
+            pressure,
+        )
+    }
+
+    /// The same tank with its fluid parameters changed by `edit`; a refusal of the fluid's
+    /// parameter check is reported as the parameter `name` with `value`.
+    fn with_params(
+        mut self,
+        edit: impl FnOnce(&mut FluidParams<2>),
+        name: &'static str,
+        value: f64,
+    ) -> Result<Self> {
         let mut params = self.isph.params().clone();
-        params.source = source;
-        self.isph =
-            tank_solver(self.kernel, params).map_err(|_| crate::Error::InvalidParameter {
-                name: "source blend",
-                value: source.density_weight(),
-                rule: "0 <= blend <= 1",
-            })?;
+        edit(&mut params);
+        self.isph = tank_solver(self.kernel, params).map_err(|e| match e {
+            floe_isph::Error::InvalidParameter { rule, .. } => {
+                crate::Error::InvalidParameter { name, value, rule }
+            }
+            _ => crate::Error::InvalidParameter {
+                name,
+                value,
+                rule: "the fluid solver could not be built with this value",
+            },
+        })?;
         Ok(self)
     }
 }
@@ -421,6 +460,7 @@ pub fn floating_box(case: &FloatingBox) -> Result<FloatingBoxRun> {
     let top = case.lid.unwrap_or(case.depth + bh + 4.0 * dx);
     let mut tank =
         water_tank(case.tank_width, case.depth, top, dx, true, in_box)?.with_source(case.source)?;
+    tank = tank.with_cavitation(case.cavitation_pressure)?;
     if let Some(lid) = case.lid {
         let t = 3.0 * dx;
         let cover = lattice::fill_box(
@@ -505,7 +545,10 @@ pub fn first_sloshing_frequency(width: f64, depth: f64, g: f64) -> f64 {
 /// first mode's frequency [`first_sloshing_frequency`] with amplitude `amplitude` for
 /// `periods` periods; a free plate 0.24 m × 0.06 m of 0.8 the water's density, released at
 /// its Archimedes draft (0.048 m, rounded to the lattice), strongly coupled (up to 30
-/// coupling iterations a step: the plate is lighter than the water it moves). Resonant forcing makes the sloshing grow until its
+/// coupling iterations a step: the plate is lighter than the water it moves), the fluid's
+/// pressure limited to water's cavitation pressure ([`CAVITATION_PRESSURE`]: water caught in
+/// the slot between the plate's end and a wall was otherwise sucked to −3 MPa at 85 s of a
+/// 100-period run and spun the plate). Resonant forcing makes the sloshing grow until its
 /// waves break and hit the lid; the plate rides them and may strike the walls.
 pub fn sloshing_tank(n_depth: usize, amplitude: f64, periods: f64) -> FloatingBox {
     let (width, depth, size, ratio) = (0.6, 0.15, (0.24, 0.06), 0.8);
@@ -524,6 +567,7 @@ pub fn sloshing_tank(n_depth: usize, amplitude: f64, periods: f64) -> FloatingBo
         coupling: CouplingIterations::up_to(30),
         sway: Some(Sway { amplitude, omega }),
         lid: Some((0.4 / dx).round() * dx),
+        cavitation_pressure: CAVITATION_PRESSURE,
         source: PpeSource::DivergenceFree,
         max_dt: f64::INFINITY,
     }

@@ -17,8 +17,8 @@ pub mod step;
 
 pub use error::{Error, Result};
 pub use params::{
-    ArtificialViscosity, Divergence, FluidParams, LANDING_STEPS, PpeSource, PressureGradient,
-    Shifting, TimeStepControl, landing_step,
+    ArtificialViscosity, CAVITATION_PRESSURE, Divergence, FluidParams, LANDING_STEPS, PpeSource,
+    PressureGradient, Shifting, TimeStepControl, landing_step,
 };
 pub use solver::{ConjugateGradient, Preconditioner, PressureSolver, SparseCholesky};
 pub use step::{Boundary, Fluid, Isph, IsphState, StepReport};

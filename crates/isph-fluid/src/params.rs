@@ -241,6 +241,10 @@ pub fn landing_step(stable: f64, remaining: f64) -> f64 {
 /// How many stable steps before the end [`landing_step`] starts to even out the steps.
 pub const LANDING_STEPS: f64 = 10.0;
 
+/// Gauge pressure at which water at 20 °C under one atmosphere cavitates (Pa): its vapour
+/// pressure 2 339 Pa less the atmosphere's 101 325 Pa ([`FluidParams::cavitation_pressure`]).
+pub const CAVITATION_PRESSURE: f64 = 2_339.0 - 101_325.0;
+
 /// Everything the projection step needs to know about the fluid and its numerics.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FluidParams<const D: usize> {
@@ -284,6 +288,18 @@ pub struct FluidParams<const D: usize> {
     pub max_iterations: usize,
     /// Time-step constants.
     pub time_step: TimeStepControl,
+    /// Cavitation limit (Pa, gauge): the lowest pressure the water holds. The PPE's solution
+    /// is limited from below to it, `P_i ← max(P_i, p_c)`, where the water would boil
+    /// rather than pull: `p_c = p_v − p_atm`, its vapour pressure less the atmosphere's above
+    /// the free surface (where `P = 0`); [`CAVITATION_PRESSURE`] for water at 20 °C under one
+    /// atmosphere. Default `f64::NEG_INFINITY`: the pressure is left unlimited, and an
+    /// instability (the explicit coupling of a light body) stays an error rather than being
+    /// cut off into a bounded but wrong motion. It acts only on particles the PPE would put
+    /// under nearly an atmosphere of tension, such as water caught in a slot narrower than
+    /// the kernel between a structure and a wall, with no free surface detected above it, as
+    /// the two open the slot (the sloshing tank, issue 6); the count is
+    /// [`StepReport::cavitating`](crate::StepReport::cavitating).
+    pub cavitation_pressure: f64,
     /// Speed limit (m/s): a fluid particle faster than this stops the run with
     /// [`Error::Unstable`]. Default 100 m/s, far above any speed of
     /// the scenes floe targets (waves, dam breaks of a few metres).
@@ -318,6 +334,7 @@ impl<const D: usize> FluidParams<D> {
             max_iterations: 2000,
             time_step: TimeStepControl::default(),
             max_speed: 100.0,
+            cavitation_pressure: f64::NEG_INFINITY,
             domain: None,
         }
     }
@@ -415,6 +432,13 @@ impl<const D: usize> FluidParams<D> {
                 av.velocity_scale >= 0.0,
                 "must be >= 0",
             )?;
+        }
+        if self.cavitation_pressure.is_nan() || self.cavitation_pressure >= 0.0 {
+            return Err(Error::InvalidParameter {
+                name: "cavitation_pressure",
+                value: self.cavitation_pressure,
+                rule: "must be < 0 (or -inf: no limit)",
+            });
         }
         check(
             "max_speed",

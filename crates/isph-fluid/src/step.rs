@@ -61,6 +61,9 @@ pub struct StepReport {
     pub iterations: usize,
     /// True relative residual of the pressure solve.
     pub residual: f64,
+    /// Fluid particles whose pressure the cavitation limit raised
+    /// ([`FluidParams::cavitation_pressure`]).
+    pub cavitating: usize,
     /// Wall time of the PPE assembly (s).
     pub assemble_seconds: f64,
     /// Wall time of the PPE solve (s).
@@ -219,7 +222,8 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
     ///    `r* = rⁿ + Δt u*`;
     /// 2. neighbours at `r*`; free surface where `∇·r < threshold` (walls included);
     /// 3. PPE (eq. 7) at `r*` with the chosen source, solved by the pressure solver, warm
-    ///    started from the last pressure;
+    ///    started from the last pressure, the solution limited from below to the cavitation
+    ///    pressure ([`FluidParams::cavitation_pressure`]);
     /// 4. corrector `uⁿ⁺¹ = u* - Δt ∇P/ρ₀`, `rⁿ⁺¹ = rⁿ + Δt (uⁿ + uⁿ⁺¹)/2`;
     /// 5. the no-penetration safeguard, then particle shifting; boundary pressures
     ///    extrapolated from the fluid; checks for NaN and escapes.
@@ -347,7 +351,7 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
         self.assemble(&r_star, boundaries, &fs, dt, &fluid.particles.mass)?;
         let assemble_seconds = t_assemble.elapsed().as_secs_f64();
         let t_solve = Instant::now();
-        let (iterations, residual) = match self.solve_pressure(&mut fluid.pressure) {
+        let (iterations, residual, cavitating) = match self.solve_pressure(&mut fluid.pressure) {
             Ok(r) => r,
             Err(e) => {
                 self.r_star = r_star;
@@ -401,15 +405,18 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
             free_surface: n_free,
             iterations,
             residual,
+            cavitating,
             assemble_seconds,
             solve_seconds,
             step_seconds: start.elapsed().as_secs_f64(),
         })
     }
 
-    /// Solves the assembled PPE warm-started from `pressure` and writes the result back
-    /// (0 on Dirichlet particles); returns iterations and true relative residual.
-    fn solve_pressure(&mut self, pressure: &mut [f64]) -> Result<(usize, f64)> {
+    /// Solves the assembled PPE warm-started from `pressure` and writes the result back (0 on
+    /// Dirichlet particles, no lower than the cavitation limit
+    /// [`FluidParams::cavitation_pressure`]); returns iterations, true relative residual (of
+    /// the unlimited solution) and the number of particles held at the limit.
+    fn solve_pressure(&mut self, pressure: &mut [f64]) -> Result<(usize, f64, usize)> {
         let mut solution = std::mem::take(&mut self.ppe.solution);
         solution.clear();
         solution.extend(self.ppe.particle.iter().map(|&i| pressure[i]));
@@ -440,15 +447,20 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
                 tolerance: self.params.tolerance,
             });
         }
+        let limit = self.params.cavitation_pressure;
+        let mut cavitating = 0;
         for (i, p) in pressure.iter_mut().enumerate() {
             let u = self.ppe.unknown[i];
             *p = if u == DIRICHLET {
                 0.0
+            } else if self.ppe.solution[u] < limit {
+                cavitating += 1;
+                limit
             } else {
                 self.ppe.solution[u]
             };
         }
-        Ok((iterations, residual))
+        Ok((iterations, residual, cavitating))
     }
 
     /// Bins every boundary's particles (once per step: boundaries are at their end-of-step

@@ -26,6 +26,7 @@ fn case(ratio: f64, initial_draft: f64, t_end: f64, source: PpeSource, max_dt: f
         coupling: CouplingIterations::default(),
         sway: None,
         lid: None,
+        cavitation_pressure: f64::NEG_INFINITY,
         source,
         max_dt,
     }

@@ -37,7 +37,10 @@ use floe_coupling::cases::{floating_box, sloshing_tank};
 /// 2 of 8 800 steps come closer, down to 0.345 Δx (12 of 12 434, down to 0.289 Δx, before
 /// the shifting change above) — water caught between the plate and a wall the plate has come
 /// within one spacing of (0.97–1.00 Δx at those steps), which no position can keep half a
-/// spacing from both. Other trajectories of this chaotic flow (the same code with more
+/// spacing from both; over 100 periods 19 of 17 339 steps, down to 0.348 Δx fluid–plate
+/// and 0.303 Δx fluid–wall, 16 of them with the plate within a spacing of a wall, once the
+/// fluid's cavitation limit had taken out a slam at 85 s that spun the plate to 6.9 m/s
+/// (docs/validation/README.md). Other trajectories of this chaotic flow (the same code with more
 /// safeguard passes, or with a shifting rule on the nearest boundary particle only) met such
 /// a squeeze within the 10 periods: 0.41–0.49 Δx.
 #[test]

@@ -29,6 +29,7 @@ fn light_box(iterations: usize) -> (FloatingBox, floe_coupling::Result<FloatingB
         coupling: CouplingIterations::up_to(iterations),
         sway: None,
         lid: None,
+        cavitation_pressure: f64::NEG_INFINITY,
         source: PpeSource::DivergenceFree,
         max_dt: f64::INFINITY,
     };

@@ -31,6 +31,7 @@ fn a_heavy_box_rests_on_the_floor() {
         coupling: CouplingIterations::default(),
         sway: None,
         lid: None,
+        cavitation_pressure: f64::NEG_INFINITY,
         source: PpeSource::DivergenceFree,
         max_dt: f64::INFINITY,
     })

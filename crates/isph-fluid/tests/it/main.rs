@@ -1,6 +1,7 @@
 //! The integration tests of `floe-isph`, one module per subject, built as one test binary
 //! (one link instead of one per file keeps CI's build phase short).
 
+mod cavitation;
 mod dam_break;
 mod hydrostatic;
 mod periodic;
