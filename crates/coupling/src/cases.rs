@@ -458,9 +458,9 @@ pub fn floating_box(case: &FloatingBox) -> Result<FloatingBoxRun> {
         rule: "the floating-box scene could not be built from this value",
     };
     let top = case.lid.unwrap_or(case.depth + bh + 4.0 * dx);
-    let mut tank =
-        water_tank(case.tank_width, case.depth, top, dx, true, in_box)?.with_source(case.source)?;
-    tank = tank.with_cavitation(case.cavitation_pressure)?;
+    let mut tank = water_tank(case.tank_width, case.depth, top, dx, true, in_box)?
+        .with_source(case.source)?
+        .with_cavitation(case.cavitation_pressure)?;
     if let Some(lid) = case.lid {
         let t = 3.0 * dx;
         let cover = lattice::fill_box(

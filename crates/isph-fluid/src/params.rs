@@ -99,8 +99,9 @@ pub enum PressureGradient {
 /// surface and, within 0.75 Δx of a boundary particle, its component towards that particle
 /// along the boundary's normal (the boundary's pull on `∇C` weakens so close; see
 /// `docs/ARCHITECTURE.md`), limited to `max_shift · h` per step; velocities are corrected
-/// to first order, `u_i += (∇u)_i δr_i`, with `∇u` the corrected gradient over the fluid only, and the
-/// corrected velocity kept within the range of the neighbours' velocities (each component).
+/// to first order, `u_i += (∇u)_i δr_i`, with `∇u` the corrected gradient over the fluid
+/// only, and the corrected velocity kept within the range of the neighbours' velocities
+/// (each component).
 /// The velocity correction re-samples the fluid's own velocity field at the shifted
 /// position: with the walls' no-slip velocity in `∇u`, the shear across the first wall layer
 /// (`|u|/Δx`) turned a shift of `0.1 h` into a kick of `~ 0.1 |u|` per step and fed energy
