@@ -10,7 +10,8 @@
 //! Writes `sloshing.csv` (t, closest approaches over Δx, highest fluid particle, largest fluid
 //! and plate speeds, heights of the plate's bottom and centre, the vertical interface and
 //! wall-contact forces on the plate over its weight, the coupling iterations and their last
-//! residual) and `summary.csv`.
+//! residual, the fluid particles the safeguard moved out of a squeeze between two bodies)
+//! and `summary.csv`.
 
 mod common;
 
@@ -50,10 +51,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     common::write_csv(
         &out.join("sloshing.csv"),
         "t,fluid_wall_gap,fluid_plate_gap,plate_wall_gap,crest,max_fluid_speed,plate_speed,plate_bottom,\
-         plate_centre,fluid_force_over_weight,contact_over_weight,coupling_iterations,coupling_residual",
+         plate_centre,fluid_force_over_weight,contact_over_weight,coupling_iterations,coupling_residual,squeezed",
         run.samples.iter().map(|s| {
             format!(
-                "{:.6},{:.4},{:.4},{:.4},{:.5},{:.4},{:.4},{:.5},{:.5},{:.4},{:.4},{},{:.2e}",
+                "{:.6},{:.4},{:.4},{:.4},{:.5},{:.4},{:.4},{:.5},{:.5},{:.4},{:.4},{},{:.2e},{}",
                 s.t,
                 s.gaps.fluid_wall,
                 s.gaps.fluid_solid,
@@ -66,7 +67,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 s.force_over_weight,
                 s.contact_over_weight,
                 s.coupling.0,
-                s.coupling.1
+                s.coupling.1,
+                s.squeezed
             )
         }),
     )?;

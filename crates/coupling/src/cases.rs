@@ -105,6 +105,10 @@ pub struct BoxSample {
     /// Coupling iterations of the step and the last one's relative velocity residual
     /// ([`StepReport::coupling_iterations`], [`StepReport::coupling_residual`]).
     pub coupling: (usize, f64),
+    /// Fluid particles squeezed between two bodies less than a spacing apart and moved
+    /// along the gap by the no-penetration safeguard in this step
+    /// ([`floe_isph::StepReport::squeezed`]).
+    pub squeezed: usize,
     /// Closest approach of particles of two bodies, over the spacing and capped at 1 (on
     /// the lattice they start one spacing apart): a fluid particle to a wall particle, a
     /// fluid particle to a box particle, a box particle to a wall particle. Below ½ a
@@ -284,6 +288,7 @@ impl<K: Kernel<2>> Observer<K, 2> for Recorder {
                 .fold(0.0, f64::max),
             newton_residual: if scale > 0.0 { residual / scale } else { 0.0 },
             coupling: (report.coupling_iterations, report.coupling_residual),
+            squeezed: report.fluid.squeezed,
             gaps,
             crest: x.iter().map(|p| p[1]).fold(f64::NEG_INFINITY, f64::max),
         });

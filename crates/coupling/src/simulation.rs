@@ -60,7 +60,9 @@ pub struct StepReport<const D: usize> {
     pub dt: f64,
     /// Which limit set `dt`.
     pub limit: DtLimit,
-    /// The fluid's own report (PPE size, iterations, residual, timings).
+    /// The fluid's own report (PPE size, iterations, residual, timings); its
+    /// [`squeezed`](floe_isph::StepReport::squeezed) also counts the particles squeezed by
+    /// the end-of-step push out of the advanced structures.
     pub fluid: floe_isph::StepReport,
     /// Largest number of sub-steps any structure took over `dt` (0 without structures).
     pub max_substeps: usize,
@@ -1084,7 +1086,8 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
         };
         let (step, time) = (self.steps, self.time);
         // 4b. The fluid moved out of the structures where they are at the step's end.
-        self.push_fluid_out_of_structures()
+        let squeezed = self
+            .push_fluid_out_of_structures()
             .map_err(|source| Error::Fluid {
                 step,
                 time,
@@ -1116,7 +1119,10 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
             time: self.time,
             dt,
             limit,
-            fluid: exchange.fluid,
+            fluid: floe_isph::StepReport {
+                squeezed: exchange.fluid.squeezed + squeezed,
+                ..exchange.fluid
+            },
             max_substeps: exchange.max_substeps,
             force_on_structures: exchange.on_solids,
             force_on_fluid: exchange.on_fluid,
@@ -1254,10 +1260,11 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
     /// Step 4b: with the fluid's no-penetration safeguard on, fluid particles less than half a
     /// spacing in front of a structure at its end-of-step position are moved back out of it
     /// ([`Isph::push_out_of_moved_boundaries`]); the safeguard of the fluid step saw the
-    /// structures where they were before they advanced. Nothing without structures.
-    fn push_fluid_out_of_structures(&mut self) -> floe_isph::Result<()> {
+    /// structures where they were before they advanced. Nothing without structures. Returns
+    /// how many were squeezed between two boundaries and moved along the gap.
+    fn push_fluid_out_of_structures(&mut self) -> floe_isph::Result<usize> {
         if self.solids.is_empty() || !self.isph.params().no_penetration {
-            return Ok(());
+            return Ok(0);
         }
         for s in &mut self.solids {
             s.view.position.copy_from_slice(s.body.positions());

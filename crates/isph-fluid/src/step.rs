@@ -64,6 +64,11 @@ pub struct StepReport {
     /// Fluid particles whose pressure the cavitation limit raised
     /// ([`FluidParams::cavitation_pressure`]).
     pub cavitating: usize,
+    /// Fluid particles the no-penetration safeguard found squeezed between two boundaries
+    /// less than a spacing apart (closer than half a spacing to a boundary particle after
+    /// its pushes along the normals) and moved along the gap
+    /// ([`FluidParams::no_penetration`]); 0 with the safeguard off.
+    pub squeezed: usize,
     /// Wall time of the PPE assembly (s).
     pub assemble_seconds: f64,
     /// Wall time of the PPE solve (s).
@@ -388,9 +393,11 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
         };
 
         // 5. No-penetration safeguard, particle shifting, boundary pressures and checks.
-        if self.params.no_penetration {
-            self.keep_out_of_boundaries(fluid, boundaries, true)?;
-        }
+        let squeezed = if self.params.no_penetration {
+            self.keep_out_of_boundaries(fluid, boundaries, true)?
+        } else {
+            0
+        };
         if let Some(shifting) = self.params.shifting {
             self.shift(fluid, boundaries, dt, shifting)?;
         }
@@ -406,6 +413,7 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
             iterations,
             residual,
             cavitating,
+            squeezed,
             assemble_seconds,
             solve_seconds,
             step_seconds: start.elapsed().as_secs_f64(),

@@ -32,17 +32,17 @@ use floe_coupling::cases::{floating_box, sloshing_tank};
 /// periods, the push's own half spacing. The tolerance, 1e-9 Δx, is round-off: the push puts
 /// a particle exactly half a spacing in front of its nearest boundary particle, which makes
 /// its distance from every boundary particle at least that; a particle it missed (not in
-/// the step's lists, squeezed between two bodies beyond two passes) fails it. Beyond these
-/// 10 periods it does not hold everywhere: over 50 (example `sloshing_tank -- 0.025 10 50`)
-/// 2 of 8 800 steps come closer, down to 0.345 Δx (12 of 12 434, down to 0.289 Δx, before
-/// the shifting change above) — water caught between the plate and a wall the plate has come
-/// within one spacing of (0.97–1.00 Δx at those steps), which no position can keep half a
-/// spacing from both; over 100 periods 19 of 17 339 steps, down to 0.348 Δx fluid–plate
-/// and 0.303 Δx fluid–wall, 16 of them with the plate within a spacing of a wall, once the
-/// fluid's cavitation limit had taken out a slam at 85 s that spun the plate to 6.9 m/s
-/// (docs/validation/README.md). Other trajectories of this chaotic flow (the same code with more
-/// safeguard passes, or with a shifting rule on the nearest boundary particle only) met such
-/// a squeeze within the 10 periods: 0.41–0.49 Δx.
+/// the step's lists) fails it. Water squeezed between two bodies less than a spacing apart
+/// (the plate within a spacing of a wall), which no position along either normal keeps
+/// half a spacing from both, is moved after the pushes to the nearest place that is
+/// (`StepReport::squeezed`); before that move the criterion failed beyond these 10 periods
+/// — over 50 (example `sloshing_tank -- 0.025 10 50`) 2 of 8 800 steps, down to
+/// 0.345 Δx, over 100 periods 19 of 17 339 steps, down to 0.348 Δx fluid–plate and
+/// 0.303 Δx fluid–wall, 16 of them with the plate within a spacing of a wall — and with it
+/// over 100 periods no step comes closer than 0.5000 Δx (38 particles moved at 33 of 17 203
+/// steps, the first at 9.56 s, within this test; docs/validation/README.md). Other
+/// trajectories of this chaotic flow (more safeguard passes, or a shifting rule on the
+/// nearest boundary particle only) met a squeeze within the 10 periods: 0.41–0.49 Δx.
 #[test]
 fn a_resonantly_sloshing_tank_with_a_floating_plate_stays_stable_for_ten_periods() {
     let (amplitude, periods) = (0.025, 10.0);

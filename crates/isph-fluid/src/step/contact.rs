@@ -14,7 +14,8 @@ use rayon::prelude::*;
 /// of one body out of another beside it. More passes help no squeeze for certain: water
 /// between a plate and a wall less than a spacing apart has no position half a spacing
 /// from both, and eight passes and two met such squeezes at different steps of the
-/// (chaotic) sloshing tank (`crates/coupling/tests/it/sloshing.rs`).
+/// (chaotic) sloshing tank (`crates/coupling/tests/it/sloshing.rs`); [`out_of_a_squeeze`]
+/// moves such water out of the gap after the passes.
 const SAFEGUARD_PASSES: usize = 2;
 
 /// Particle shifting moves no fluid particle closer than this many spacings to a boundary
@@ -107,6 +108,111 @@ pub(super) fn no_shift_towards<const D: usize>(
     }
 }
 
+/// Fluid particle `i`, placed at `x`, against the boundary particles in its lists.
+#[derive(Debug, Clone, Copy)]
+struct Clearance {
+    /// The smallest distance to a boundary particle over half that particle's spacing
+    /// (below 1: closer than the safeguard allows).
+    distance: f64,
+    /// The spacing of the boundary particle that sets `distance`.
+    spacing: f64,
+    /// Whether `x` is in front of (or level with) every boundary particle closer than its
+    /// spacing, along that particle's normal: outside every body, not between its particles.
+    outside: bool,
+}
+
+/// The [`Clearance`] of fluid particle `i` placed at `x`.
+fn clearance<const D: usize>(
+    walls: &[BoundaryLists<D>],
+    boundaries: &[Boundary<'_, D>],
+    periodicity: &Periodicity<D>,
+    i: usize,
+    x: &Vector<D>,
+) -> Clearance {
+    let mut c = Clearance {
+        distance: f64::INFINITY,
+        spacing: 0.0,
+        outside: true,
+    };
+    for (b, w) in boundaries.iter().zip(walls) {
+        let p = b.particles;
+        for &j in w.fluid_to_wall.neighbours(i) {
+            let j = j as usize;
+            let spacing = p.volume(j).powf(1.0 / D as f64);
+            let d = periodicity.displacement(x, &p.position[j]);
+            let r = d.norm();
+            if r < spacing && d.dot(&w.normal[j]) < 0.0 {
+                c.outside = false;
+            }
+            if r / (0.5 * spacing) < c.distance {
+                c.distance = r / (0.5 * spacing);
+                c.spacing = spacing;
+            }
+        }
+    }
+    c
+}
+
+/// The offsets `k Δx/4` (`k` an integer vector, not zero) with `|k| Δx/4 + Δx/2 ≤ reach`,
+/// nearest first.
+fn squeeze_offsets<const D: usize>(spacing: f64, reach: f64) -> Vec<Vector<D>> {
+    let quarter = 0.25 * spacing;
+    let m = ((reach - 0.5 * spacing) / quarter).floor().max(0.0) as i64;
+    let side = (2 * m + 1) as usize;
+    let mut offsets: Vec<Vector<D>> = (0..side.pow(D as u32))
+        .map(|mut index| {
+            let mut k = Vector::<D>::zeros();
+            for a in 0..D {
+                k[a] = (index % side) as f64 - m as f64;
+                index /= side;
+            }
+            k
+        })
+        .filter(|k| *k != Vector::<D>::zeros() && k.norm() <= m as f64)
+        .collect();
+    offsets.sort_by(|a, b| a.norm_squared().total_cmp(&b.norm_squared()));
+    offsets.into_iter().map(|k| k * quarter).collect()
+}
+
+/// Moves fluid particle `i`, at `x`, that the safeguard's passes left closer than half a
+/// spacing to a boundary particle — water squeezed between two bodies less than a spacing
+/// apart, which no position along either normal keeps half a spacing from both — to the
+/// nearest of `x + k Δx/4` ([`squeeze_offsets`]) that is half a spacing from every boundary
+/// particle in its lists and outside every body ([`Clearance::outside`]); if none is (a gap
+/// longer than the search), to the one of them outside every body farthest from its
+/// nearest boundary particle, where that is farther than `x`. With `reach` the lists'
+/// radius (the kernel's support) every boundary particle within half a spacing of a
+/// candidate is in the lists. True if it moved.
+fn out_of_a_squeeze<const D: usize>(
+    walls: &[BoundaryLists<D>],
+    boundaries: &[Boundary<'_, D>],
+    periodicity: &Periodicity<D>,
+    reach: f64,
+    i: usize,
+    x: &mut Vector<D>,
+) -> bool {
+    let here = clearance(walls, boundaries, periodicity, i, x);
+    if here.distance >= 1.0 - 1e-9 {
+        return false;
+    }
+    let mut best: Option<(f64, Vector<D>)> = None;
+    for offset in squeeze_offsets::<D>(here.spacing, reach) {
+        let y = *x + offset;
+        let c = clearance(walls, boundaries, periodicity, i, &y);
+        if !c.outside {
+            continue;
+        }
+        if c.distance >= 1.0 {
+            *x = y;
+            return true;
+        }
+        if c.distance > best.map_or(here.distance, |b| b.0) {
+            best = Some((c.distance, y));
+        }
+    }
+    best.map(|(_, y)| *x = y).is_some()
+}
+
 impl<K: Kernel<D>, const D: usize> Isph<K, D> {
     /// Each boundary particle's unit normal `n_w = -Σ V ∇W / |…|` over the boundary's own
     /// particles, at its current position (zero where the sum vanishes); kept while the
@@ -147,9 +253,11 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
     /// particle if it has passed that plane (the boundary's surface). Passes until none
     /// moves, at most [`SAFEGUARD_PASSES`]: a particle pushed out of one boundary towards
     /// another (water between a floe and a wall) is pushed out of that one too where the gap
-    /// leaves room. A safeguard for particles the
-    /// pressure cannot hold back — free-surface (Dirichlet) particles sliding along a floor
-    /// at a surge front; inactive for fluid at rest.
+    /// leaves room; a particle still closer than half a spacing to a boundary particle after
+    /// them is squeezed between two and moved along the gap ([`out_of_a_squeeze`]). A
+    /// safeguard for particles the pressure cannot hold back — free-surface (Dirichlet)
+    /// particles sliding along a floor at a surge front; inactive for fluid at rest.
+    /// Returns how many particles were moved along a gap.
     ///
     /// With `velocities` false only positions are corrected (see
     /// [`push_out_of_moved_boundaries`](Self::push_out_of_moved_boundaries)).
@@ -158,9 +266,10 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
         fluid: &mut Fluid<D>,
         boundaries: &[Boundary<'_, D>],
         velocities: bool,
-    ) -> Result<()> {
+    ) -> Result<usize> {
         self.boundary_normals(boundaries)?;
         let (walls, periodicity) = (&self.walls, &self.periodicity);
+        let reach = self.kernel.support_radius();
         for _pass in 0..SAFEGUARD_PASSES {
             let moved = fluid
                 .particles
@@ -187,7 +296,23 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
                 break;
             }
         }
-        Ok(())
+        let squeezed = fluid
+            .particles
+            .position
+            .par_iter_mut()
+            .enumerate()
+            .map(|(i, x)| {
+                usize::from(out_of_a_squeeze(
+                    walls,
+                    boundaries,
+                    periodicity,
+                    reach,
+                    i,
+                    x,
+                ))
+            })
+            .sum::<usize>();
+        Ok(squeezed)
     }
 
     /// Moves fluid particles back out of boundaries that moved after the last
@@ -224,11 +349,16 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
     /// };
     /// assert!(closest(&fluid) < 0.45 * dx);
     /// let b = [Boundary { particles: &walls, acceleration: None, pressure: &mut pressure }];
-    /// isph.push_out_of_moved_boundaries(&mut fluid, &b).unwrap();
+    /// // Pushed up along the floor's normal: none squeezed between two boundaries.
+    /// assert_eq!(isph.push_out_of_moved_boundaries(&mut fluid, &b).unwrap(), 0);
     /// assert!(closest(&fluid) >= 0.5 * dx * (1.0 - 1e-12), "{}", closest(&fluid));
     /// // Sets other than the last step's are refused.
     /// assert!(isph.push_out_of_moved_boundaries(&mut fluid, &[]).is_err());
     /// ```
+    ///
+    /// Returns how many fluid particles were squeezed between two boundaries less than a
+    /// spacing apart and moved along the gap between them instead (see
+    /// [`StepReport::squeezed`](crate::StepReport::squeezed)).
     ///
     /// # Errors
     /// [`Error::InvalidParameter`] if `boundaries` or `fluid` are not the sets of the last
@@ -237,7 +367,7 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
         &mut self,
         fluid: &mut Fluid<D>,
         boundaries: &[Boundary<'_, D>],
-    ) -> Result<()> {
+    ) -> Result<usize> {
         let n = fluid.particles.len();
         let same = boundaries.len() == self.walls.len()
             && boundaries.iter().zip(&self.walls).all(|(b, w)| {

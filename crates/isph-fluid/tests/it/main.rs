@@ -6,5 +6,6 @@ mod dam_break;
 mod hydrostatic;
 mod periodic;
 mod poiseuille;
+mod squeeze;
 mod stability;
 mod waves;
