@@ -24,8 +24,8 @@
 //! ```text
 //! cargo run --release --example coupling_validation -- [OUT_DIR=docs/validation] [PLATE=3,4]
 //! ```
-//! 37 minutes on two cores with another run beside it (2202 s); the gate (1215 s), the
-//! 4-across plates (87 s, 415 s) and the floating boxes (386 s) are most of it.
+//! 22 minutes on two cores beside a two-thread run (1304 s, session 27); the gate (746 s),
+//! the floating boxes (272 s) and the 4-across plates (51 s, 167 s) are most of it.
 
 mod common;
 #[path = "common/plot.rs"]
