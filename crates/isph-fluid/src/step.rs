@@ -93,6 +93,8 @@ struct BoundaryLists<const D: usize> {
     /// The positions and volumes `normal` was computed for (cleared when `grid` is rebuilt):
     /// a boundary that has not moved keeps its normals.
     normal_at: (Vec<Vector<D>>, Vec<f64>),
+    /// Each boundary particle's spacing `V^(1/D)`, computed with `normal`.
+    spacing: Vec<f64>,
 }
 
 /// The incompressible SPH solver: parameters, kernel, pressure solver and the buffers of one
@@ -274,6 +276,7 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
             normal: Vec::new(),
             binned_at: Vec::new(),
             normal_at: (Vec::new(), Vec::new()),
+            spacing: Vec::new(),
         });
         self.volume.clear();
         self.volume

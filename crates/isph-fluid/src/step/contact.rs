@@ -138,7 +138,7 @@ fn clearance<const D: usize>(
         let p = b.particles;
         for &j in w.fluid_to_wall.neighbours(i) {
             let j = j as usize;
-            let spacing = p.volume(j).powf(1.0 / D as f64);
+            let spacing = w.spacing[j];
             let d = periodicity.displacement(x, &p.position[j]);
             let r = d.norm();
             if r < spacing && d.dot(&w.normal[j]) < 0.0 {
@@ -242,6 +242,9 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
             }
             w.normal_at.0.clone_from(&p.position);
             p.volumes_into(&mut w.normal_at.1);
+            w.spacing.clear();
+            w.spacing
+                .extend(w.normal_at.1.iter().map(|v| v.powf(1.0 / D as f64)));
         }
         Ok(())
     }
@@ -254,10 +257,10 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
     /// moves, at most [`SAFEGUARD_PASSES`]: a particle pushed out of one boundary towards
     /// another (water between a floe and a wall) is pushed out of that one too where the gap
     /// leaves room; a particle still closer than half a spacing to a boundary particle after
-    /// them is squeezed between two and moved along the gap ([`out_of_a_squeeze`]). A
+    /// them is squeezed between two and moved out of the gap ([`out_of_a_squeeze`]). A
     /// safeguard for particles the pressure cannot hold back — free-surface (Dirichlet)
     /// particles sliding along a floor at a surge front; inactive for fluid at rest.
-    /// Returns how many particles were moved along a gap.
+    /// Returns how many particles were moved out of a gap.
     ///
     /// With `velocities` false only positions are corrected (see
     /// [`push_out_of_moved_boundaries`](Self::push_out_of_moved_boundaries)).
