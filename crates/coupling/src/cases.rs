@@ -106,7 +106,7 @@ pub struct BoxSample {
     /// ([`StepReport::coupling_iterations`], [`StepReport::coupling_residual`]).
     pub coupling: (usize, f64),
     /// Fluid particles squeezed between two bodies less than a spacing apart and moved
-    /// along the gap by the no-penetration safeguard in this step
+    /// out of the gap by the no-penetration safeguard in this step
     /// ([`floe_isph::StepReport::squeezed`]).
     pub squeezed: usize,
     /// Closest approach of particles of two bodies, over the spacing and capped at 1 (on

@@ -1261,7 +1261,7 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
     /// spacing in front of a structure at its end-of-step position are moved back out of it
     /// ([`Isph::push_out_of_moved_boundaries`]); the safeguard of the fluid step saw the
     /// structures where they were before they advanced. Nothing without structures. Returns
-    /// how many were squeezed between two boundaries and moved along the gap.
+    /// how many were squeezed between two boundaries and moved out of the gap.
     fn push_fluid_out_of_structures(&mut self) -> floe_isph::Result<usize> {
         if self.solids.is_empty() || !self.isph.params().no_penetration {
             return Ok(0);

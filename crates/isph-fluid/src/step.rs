@@ -66,7 +66,7 @@ pub struct StepReport {
     pub cavitating: usize,
     /// Fluid particles the no-penetration safeguard found squeezed between two boundaries
     /// less than a spacing apart (closer than half a spacing to a boundary particle after
-    /// its pushes along the normals) and moved along the gap
+    /// its pushes along the normals) and moved out of the gap to the nearest free place
     /// ([`FluidParams::no_penetration`]); 0 with the safeguard off.
     pub squeezed: usize,
     /// Wall time of the PPE assembly (s).

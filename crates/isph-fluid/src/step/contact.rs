@@ -44,7 +44,7 @@ struct Contact<const D: usize> {
 
 /// The [`Contact`] of fluid particle `i`, now at `x`, with the nearest boundary particle
 /// among its neighbour lists of the step, if that one is closer than its spacing and has a
-/// normal (see [`Isph::boundary_normals`]).
+/// normal (see [`Isph::boundary_normals`], which also caches the spacings used here).
 fn contact<const D: usize>(
     walls: &[BoundaryLists<D>],
     boundaries: &[Boundary<'_, D>],
@@ -65,7 +65,7 @@ fn contact<const D: usize>(
     }
     let (s, j, d) = best?;
     let p = boundaries[s].particles;
-    let spacing = p.volume(j).powf(1.0 / D as f64);
+    let spacing = walls[s].spacing[j];
     let normal = walls[s].normal[j];
     if d.norm() >= spacing || normal == Vector::<D>::zeros() {
         return None;
@@ -360,7 +360,7 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
     /// ```
     ///
     /// Returns how many fluid particles were squeezed between two boundaries less than a
-    /// spacing apart and moved along the gap between them instead (see
+    /// spacing apart and moved out of the gap between them instead (see
     /// [`StepReport::squeezed`](crate::StepReport::squeezed)).
     ///
     /// # Errors
