@@ -240,6 +240,14 @@ pub struct Costs {
     pub output: f64,
     /// Steps taken.
     pub steps: u64,
+    /// PPE iterations, summed over the steps (`floe_isph::StepReport::iterations`).
+    pub ppe_iterations: u64,
+    /// Coupling iterations, summed over the steps
+    /// (`floe_coupling::StepReport::coupling_iterations`).
+    pub coupling_iterations: u64,
+    /// The structures' sub-steps, summed over the steps (the largest of any structure per
+    /// step, `floe_coupling::StepReport::max_substeps`).
+    pub substeps: u64,
 }
 
 /// What a [`Recorder`] carries over into a resumed run (saved in the checkpoint): how many
@@ -536,6 +544,9 @@ impl Observer<SceneKernel, 2> for Recorder {
         self.costs.assemble += report.fluid.assemble_seconds;
         self.costs.solve += report.fluid.solve_seconds;
         self.costs.steps += 1;
+        self.costs.ppe_iterations += report.fluid.iterations as u64;
+        self.costs.coupling_iterations += report.coupling_iterations as u64;
+        self.costs.substeps += report.max_substeps as u64;
         if let Some(h) = &report.heat {
             self.melted = h.melted_mass;
         }

@@ -61,6 +61,15 @@ impl RunSummary {
                 format!("{:.3}", (stepping - c.fluid - c.output).max(0.0)),
             ),
             ("output_s", format!("{:.3}", c.output)),
+            (
+                "ppe_iterations_per_step",
+                per_step(c.ppe_iterations, c.steps),
+            ),
+            (
+                "coupling_iterations_per_step",
+                per_step(c.coupling_iterations, c.steps),
+            ),
+            ("structure_substeps_per_step", per_step(c.substeps, c.steps)),
             ("threads", rayon::current_num_threads().to_string()),
             ("stopped_at_step_limit", self.stopped.to_string()),
             (
@@ -72,6 +81,11 @@ impl RunSummary {
             ),
         ]
     }
+}
+
+/// `total / steps` with two decimals (0 without steps).
+fn per_step(total: u64, steps: u64) -> String {
+    format!("{:.2}", total as f64 / steps.max(1) as f64)
 }
 
 /// How [`run_scene_with`] starts and when it stops before the scene's end time.
