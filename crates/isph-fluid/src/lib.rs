@@ -20,5 +20,7 @@ pub use params::{
     ArtificialViscosity, CAVITATION_PRESSURE, Divergence, FluidParams, LANDING_STEPS, PpeSource,
     PressureGradient, Shifting, TimeStepControl, landing_step,
 };
-pub use solver::{ConjugateGradient, Preconditioner, PressureSolver, SparseCholesky};
+pub use solver::{
+    ConjugateGradient, MULTIGRID_FROM, Preconditioner, PressureSolver, SparseCholesky,
+};
 pub use step::{Boundary, Fluid, Isph, IsphState, StepReport};

@@ -38,9 +38,25 @@ pub trait PressureSolver: Send + std::fmt::Debug {
 pub enum Preconditioner {
     /// Diagonal scaling.
     Jacobi,
-    /// Zero-fill incomplete Cholesky, IC(0). Default.
+    /// Zero-fill incomplete Cholesky, IC(0).
     IncompleteCholesky,
+    /// Smoothed-aggregation algebraic multigrid, one V-cycle
+    /// ([`floe_kernel::amg::Multigrid`]).
+    Multigrid,
+    /// IC(0) below [`MULTIGRID_FROM`] unknowns, multigrid from there. Default.
+    Automatic,
 }
+
+/// The system size from which [`Preconditioner::Automatic`] takes multigrid. CG to 1e-8 from
+/// zero on the PPE's pattern (`floe_kernel::sparse::lattice_laplacian`, radius 2.6), two
+/// threads (`cargo bench --bench pcg_lattice`): 2 304 unknowns IC(0) 22 iterations, 4.1 ms,
+/// multigrid 8, 6.8 ms; 9 216: 37 and 9 iterations, 27.9 and 22.3 ms; 36 864: 68 and 8,
+/// 169 and 91 ms. IC(0)'s iterations grow with the side of the domain, multigrid's do not;
+/// its set-up and serial Gauss–Seidel sweeps cost more per iteration, so it pays from a few
+/// thousand unknowns. On the paper scene's PPE (the first seconds of `seed_wave_ice`, two
+/// threads) CG took 59 and 10 iterations per step and the solve 19% less time with multigrid
+/// at Δx = 4 cm (9 500 unknowns), 113 and 11 iterations and half the time at 2 cm (38 000).
+pub const MULTIGRID_FROM: usize = 8192;
 
 /// Preconditioned conjugate gradient ([`floe_kernel::sparse::Pcg`]), warm started from `x`.
 ///
@@ -49,40 +65,58 @@ pub enum Preconditioner {
 /// matrix-product set-up for its one-column inner products); see `docs/ARCHITECTURE.md`.
 #[derive(Debug, Clone)]
 pub struct ConjugateGradient {
-    pcg: Pcg,
+    preconditioner: Preconditioner,
+    /// The solver of the systems below [`MULTIGRID_FROM`] (all systems unless automatic).
+    small: Pcg,
+    /// The automatic choice's multigrid solver, with its own buffers.
+    large: Pcg,
+    /// Whether the last system went to `large`.
+    last_large: bool,
 }
 
 impl ConjugateGradient {
     /// CG with the given preconditioner.
     pub fn new(preconditioner: Preconditioner) -> Self {
+        let small = match preconditioner {
+            Preconditioner::Jacobi => PcgPreconditioner::Jacobi,
+            Preconditioner::IncompleteCholesky | Preconditioner::Automatic => {
+                PcgPreconditioner::IncompleteCholesky
+            }
+            Preconditioner::Multigrid => PcgPreconditioner::SmoothedAggregation,
+        };
         Self {
-            pcg: Pcg::new(match preconditioner {
-                Preconditioner::Jacobi => PcgPreconditioner::Jacobi,
-                Preconditioner::IncompleteCholesky => PcgPreconditioner::IncompleteCholesky,
-            }),
+            preconditioner,
+            small: Pcg::new(small),
+            large: Pcg::new(PcgPreconditioner::SmoothedAggregation),
+            last_large: false,
         }
     }
 
     /// The preconditioner.
     pub fn preconditioner(&self) -> Preconditioner {
-        match self.pcg.preconditioner() {
-            PcgPreconditioner::Jacobi => Preconditioner::Jacobi,
-            PcgPreconditioner::IncompleteCholesky => Preconditioner::IncompleteCholesky,
-        }
+        self.preconditioner
     }
 }
 
 impl Default for ConjugateGradient {
+    /// With [`Preconditioner::Automatic`].
     fn default() -> Self {
-        Self::new(Preconditioner::IncompleteCholesky)
+        Self::new(Preconditioner::Automatic)
     }
 }
 
 impl PressureSolver for ConjugateGradient {
+    /// The preconditioner; for the automatic choice, the one of the last system.
     fn name(&self) -> &'static str {
-        match self.preconditioner() {
-            Preconditioner::Jacobi => "CG + Jacobi",
-            Preconditioner::IncompleteCholesky => "CG + IC(0)",
+        let used = if self.last_large {
+            PcgPreconditioner::SmoothedAggregation
+        } else {
+            self.small.preconditioner()
+        };
+        match used {
+            PcgPreconditioner::Jacobi => "CG + Jacobi",
+            PcgPreconditioner::IncompleteCholesky => "CG + IC(0)",
+            PcgPreconditioner::SmoothedAggregation => "CG + SA-AMG",
         }
     }
 
@@ -101,7 +135,14 @@ impl PressureSolver for ConjugateGradient {
             idx: symbolic.row_idx(),
             values,
         };
-        self.pcg.solve(csr, b, x, tolerance, max_iterations)
+        self.last_large =
+            self.preconditioner == Preconditioner::Automatic && b.len() >= MULTIGRID_FROM;
+        let pcg = if self.last_large {
+            &mut self.large
+        } else {
+            &mut self.small
+        };
+        pcg.solve(csr, b, x, tolerance, max_iterations)
     }
 }
 

@@ -12,7 +12,9 @@
 //! - [`reorder`]: permutations that reorder particle fields along cells for locality;
 //! - [`operators`]: gather-loop SPH operators — summation density, interpolation, gradient,
 //!   divergence, the kernel-gradient correction matrix `L_i` and the position divergence `∇·r`;
-//! - [`linalg`]: small dense `D × D` helpers (inverse, determinant).
+//! - [`linalg`]: small dense `D × D` helpers (inverse, determinant);
+//! - [`sparse`]: the preconditioned conjugate gradient on symmetric compressed rows, with
+//!   Jacobi, IC(0) and smoothed-aggregation multigrid ([`amg`]) preconditioners.
 //!
 //! Dimension is a const generic `D`; vectors are nalgebra [`Vector<D>`], SI units throughout.
 //!
@@ -43,6 +45,7 @@
 
 #![warn(missing_docs)]
 
+pub mod amg;
 pub mod error;
 pub mod kernel;
 pub mod lattice;

@@ -7,6 +7,7 @@
 //! column indices ascending, which is also the compressed-column form of the same matrix
 //! (faer's `SparseColMatRef` parts can be handed over as they are).
 
+use crate::amg::Multigrid;
 use rayon::prelude::*;
 
 /// A symmetric matrix in compressed rows holding both triangles: row `i`'s entries are
@@ -111,6 +112,9 @@ pub enum PcgPreconditioner {
     Jacobi,
     /// Zero-fill incomplete Cholesky `M = L Lᵀ`, `L` on the lower triangle's pattern.
     IncompleteCholesky,
+    /// One symmetric V-cycle of smoothed-aggregation algebraic multigrid
+    /// ([`crate::amg::Multigrid`]).
+    SmoothedAggregation,
 }
 
 /// The preconditioned conjugate gradient with its reusable buffers and preconditioner
@@ -152,6 +156,8 @@ pub struct Pcg {
     q: Vec<f64>,
     /// Shift `α` of the last IC(0) factor (`A + α diag(A)`; 0 unless a pivot broke down).
     shift: f64,
+    /// The multigrid hierarchy of the last matrix.
+    multigrid: Multigrid,
 }
 
 impl Default for Pcg {
@@ -176,6 +182,7 @@ impl Pcg {
             p: Vec::new(),
             q: Vec::new(),
             shift: 0.0,
+            multigrid: Multigrid::default(),
         }
     }
 
@@ -228,6 +235,7 @@ impl Pcg {
         match self.preconditioner {
             PcgPreconditioner::Jacobi => self.jacobi(a)?,
             PcgPreconditioner::IncompleteCholesky => self.factor(a)?,
+            PcgPreconditioner::SmoothedAggregation => self.multigrid.set_up(a)?,
         }
         for v in [&mut self.r, &mut self.z, &mut self.p, &mut self.q] {
             v.clear();
@@ -241,7 +249,7 @@ impl Pcg {
         if norm(&self.r) <= goal {
             return Ok(0);
         }
-        let mut rz = self.precondition();
+        let mut rz = self.precondition(a);
         self.p.copy_from_slice(&self.z);
         for iteration in 1..=max_iterations {
             let pq = a.mul_dot(&self.p, &mut self.q);
@@ -260,7 +268,7 @@ impl Pcg {
             if r2.sqrt() <= goal {
                 return Ok(iteration);
             }
-            let rz_new = self.precondition();
+            let rz_new = self.precondition(a);
             let beta = rz_new / rz;
             rz = rz_new;
             for (pi, zi) in self.p.iter_mut().zip(&self.z) {
@@ -271,9 +279,10 @@ impl Pcg {
     }
 
     /// `z = M⁻¹ r`; returns `r · z`.
-    fn precondition(&mut self) -> f64 {
+    fn precondition(&mut self, a: SymmetricCsr<'_>) -> f64 {
         let (r, z) = (&self.r, &mut self.z);
         match self.preconditioner {
+            PcgPreconditioner::SmoothedAggregation => self.multigrid.apply(a, r, z),
             PcgPreconditioner::Jacobi => {
                 let mut rz = 0.0;
                 for ((zi, ri), d) in z.iter_mut().zip(r).zip(&self.inv_diag) {
@@ -387,6 +396,66 @@ impl Pcg {
         }
         true
     }
+}
+
+/// The model problem of the PPE solvers' tests and benchmarks: the Laplacian of a `k × k`
+/// unit lattice, each point coupled to every lattice neighbour within `radius` spacings with
+/// `-weight(i, j)/d²` (`weight` of the unordered pair, `i < j`, positive; `d` the distance), the
+/// points beyond the lattice Dirichlet (their couplings, `weight(i, usize::MAX)/d²`, added to
+/// the diagonal, as a free surface all round). Radius 1 is the 5-point Laplacian, 2.6 the M4 kernel's support at
+/// `h = 1.3 Δx` (about 20 neighbours, the PPE's pattern). Returns the compressed rows
+/// `(ptr, idx, values)` of a [`SymmetricCsr`].
+///
+/// ```
+/// use floe_kernel::sparse::{SymmetricCsr, lattice_laplacian};
+/// let (ptr, idx, values) = lattice_laplacian(10, 1.0, |_, _| 1.0);
+/// let a = SymmetricCsr { ptr: &ptr, idx: &idx, values: &values };
+/// assert!(a.check().is_ok());
+/// // An interior row of the 5-point Laplacian: 4 on the diagonal, four −1.
+/// assert_eq!(&values[ptr[55]..ptr[56]], &[-1.0, -1.0, 4.0, -1.0, -1.0]);
+/// ```
+pub fn lattice_laplacian(
+    k: usize,
+    radius: f64,
+    weight: impl Fn(usize, usize) -> f64,
+) -> (Vec<usize>, Vec<usize>, Vec<f64>) {
+    let r = radius.floor() as isize;
+    let side = k as isize;
+    let (mut ptr, mut idx, mut val) = (vec![0], Vec::new(), Vec::new());
+    let mut row = Vec::new();
+    for i in 0..k * k {
+        let (x, y) = ((i % k) as isize, (i / k) as isize);
+        let mut diag = 0.0;
+        row.clear();
+        for dy in -r..=r {
+            for dx in -r..=r {
+                let d2 = (dx * dx + dy * dy) as f64;
+                if (dx, dy) == (0, 0) || d2.sqrt() > radius {
+                    continue;
+                }
+                let (u, v) = (x + dx, y + dy);
+                let inside = (0..side).contains(&u) && (0..side).contains(&v);
+                let j = if inside {
+                    (v * side + u) as usize
+                } else {
+                    usize::MAX
+                };
+                let w = weight(i.min(j), i.max(j)) / d2;
+                diag += w;
+                if inside {
+                    row.push((j, -w));
+                }
+            }
+        }
+        row.push((i, diag));
+        row.sort_by_key(|e| e.0);
+        for &(j, v) in &row {
+            idx.push(j);
+            val.push(v);
+        }
+        ptr.push(idx.len());
+    }
+    (ptr, idx, val)
 }
 
 fn norm(v: &[f64]) -> f64 {

@@ -2,6 +2,7 @@
 //! (one link instead of one per file keeps CI's build phase short).
 
 mod kernels;
+mod multigrid;
 mod neighbours;
 mod operators;
 mod sparse;

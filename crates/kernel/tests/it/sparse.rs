@@ -41,7 +41,7 @@ fn laplacian(n: usize, edges: &[(usize, usize, f64)], ground: &[f64]) -> DMatrix
 }
 
 proptest! {
-    /// Both preconditioners converge to the dense Cholesky solution, from a random start,
+    /// Every preconditioner converges to the dense Cholesky solution, from a random start,
     /// to the requested residual; the solution then matches within the condition number's
     /// bound on the error (checked at 1e-6 relative with a residual of 1e-10).
     #[test]
@@ -51,7 +51,7 @@ proptest! {
         ground in prop::collection::vec(0.05f64..2.0, 40),
         b in prop::collection::vec(-1.0f64..1.0, 40),
         x0 in prop::collection::vec(-1.0f64..1.0, 40),
-        jacobi in any::<bool>(),
+        which in 0usize..3,
     ) {
         let a = laplacian(n, &edges, &ground);
         let b = &b[..n];
@@ -59,7 +59,11 @@ proptest! {
         let (ptr, idx, val) = compress(&a);
         let csr = SymmetricCsr { ptr: &ptr, idx: &idx, values: &val };
         let mut x = x0[..n].to_vec();
-        let pc = if jacobi { PcgPreconditioner::Jacobi } else { PcgPreconditioner::IncompleteCholesky };
+        let pc = [
+            PcgPreconditioner::Jacobi,
+            PcgPreconditioner::IncompleteCholesky,
+            PcgPreconditioner::SmoothedAggregation,
+        ][which];
         let mut pcg = Pcg::new(pc);
         let it = pcg.solve(csr, b, &mut x, 1e-10, 10 * n).unwrap();
         prop_assert!(it < 10 * n, "did not converge");
@@ -113,8 +117,16 @@ fn a_broken_down_factor_is_shifted() {
 fn malformed_systems_are_errors() {
     let fails = |ptr: &[usize], idx: &[usize], values: &[f64], b: &[f64], n_x: usize| {
         let csr = SymmetricCsr { ptr, idx, values };
-        let mut x = vec![0.0; n_x];
-        Pcg::default().solve(csr, b, &mut x, 1e-8, 10).is_err()
+        [
+            PcgPreconditioner::Jacobi,
+            PcgPreconditioner::IncompleteCholesky,
+            PcgPreconditioner::SmoothedAggregation,
+        ]
+        .into_iter()
+        .all(|pc| {
+            let mut x = vec![0.0; n_x];
+            Pcg::new(pc).solve(csr, b, &mut x, 1e-8, 10).is_err()
+        })
     };
     // Columns 1, 0 in row 0: not ascending.
     assert!(fails(
