@@ -145,3 +145,30 @@ proptest! {
         prop_assert!(diff <= 1e-6 * norm, "difference {}", diff / norm);
     }
 }
+
+/// A matrix without strong couplings (each 1% of the diagonal, below θ = 0.05) cannot be
+/// aggregated: the hierarchy stays one level, too large to factor, and the preconditioner
+/// falls back to a symmetric Gauss–Seidel sweep, which for so dominant a diagonal still
+/// makes CG converge in a few iterations to the residual asked for.
+#[test]
+fn a_matrix_without_strong_couplings_keeps_one_level() {
+    let n: usize = 1000;
+    let (mut ptr, mut idx, mut val) = (vec![0], Vec::new(), Vec::new());
+    for i in 0..n {
+        for j in i.saturating_sub(1)..(i + 2).min(n) {
+            idx.push(j);
+            val.push(if i == j { 1.0 } else { -0.01 });
+        }
+        ptr.push(idx.len());
+    }
+    let a = SymmetricCsr {
+        ptr: &ptr,
+        idx: &idx,
+        values: &val,
+    };
+    let mut mg = Multigrid::default();
+    mg.set_up(a).unwrap();
+    assert_eq!(mg.levels(), 1, "{:?}", mg.sizes(a));
+    let it = iterations(a, PcgPreconditioner::SmoothedAggregation, 1e-10);
+    assert!(it <= 5, "{it} iterations");
+}
