@@ -54,8 +54,9 @@ pub enum Preconditioner {
 /// 169 and 91 ms. IC(0)'s iterations grow with the side of the domain, multigrid's do not;
 /// its set-up and serial Gauss–Seidel sweeps cost more per iteration, so it pays from a few
 /// thousand unknowns. On the paper scene's PPE (the first seconds of `seed_wave_ice`, two
-/// threads) CG took 59 and 10 iterations per step and the solve 19% less time with multigrid
-/// at Δx = 4 cm (9 500 unknowns), 113 and 11 iterations and half the time at 2 cm (38 000).
+/// threads) CG took 59 and 10 iterations per step and the solve 17–19% less time per step
+/// with multigrid at Δx = 4 cm (9 500 unknowns), 113 and 11 iterations and 41–50% less at
+/// 2 cm (38 000).
 pub const MULTIGRID_FROM: usize = 8192;
 
 /// Preconditioned conjugate gradient ([`floe_kernel::sparse::Pcg`]), warm started from `x`.

@@ -36,8 +36,9 @@ pub const STRENGTH: f64 = 0.05;
 pub const COARSEST: usize = 100;
 
 /// Coarsening also stops when a level keeps more than this fraction of its unknowns (the
-/// matrix has too few strong couplings to aggregate); the coarsest level is then smoothed
-/// by [`STALLED_SWEEPS`] symmetric Gauss–Seidel sweeps if it is too large to factor.
+/// matrix has too few strong couplings to aggregate); a coarsest level too large to factor
+/// is then smoothed by [`STALLED_SWEEPS`] symmetric Gauss–Seidel sweeps (by one, and the
+/// preconditioner is that sweep, when not even the finest level could be coarsened).
 const STALL: f64 = 0.8;
 
 /// The largest coarsest level factored densely (`n³/3` flops per set-up).
@@ -105,6 +106,8 @@ impl Csr {
         }
     }
 
+    /// As a [`SymmetricCsr`] for the cycle's sweeps and products, which, unlike
+    /// [`SymmetricCsr::check`], take the columns in any order.
     fn view(&self) -> SymmetricCsr<'_> {
         SymmetricCsr {
             ptr: &self.ptr,
@@ -222,7 +225,7 @@ impl Multigrid {
     /// A description if a diagonal entry is not positive or the coarsest matrix has no
     /// Cholesky factor (not positive definite).
     pub fn set_up(&mut self, a: SymmetricCsr<'_>) -> Result<(), String> {
-        self.inv_diag = inverse_diagonal(a)?;
+        a.inverse_diagonal_into(&mut self.inv_diag)?;
         let mut depth = 0;
         let mut n = a.n();
         while n > COARSEST && depth + 1 < MAX_LEVELS {
@@ -248,7 +251,7 @@ impl Multigrid {
             smoothed_prolongator(fine, inv, &self.aggregate, nc, &mut level.p);
             transpose(&level.p, &mut level.pt);
             galerkin(fine, &level.p, &level.pt, &mut self.ap, &mut level.a);
-            level.inv_diag = inverse_diagonal(level.a.view())?;
+            level.a.view().inverse_diagonal_into(&mut level.inv_diag)?;
             for v in [&mut level.b, &mut level.x, &mut level.r] {
                 v.clear();
                 v.resize(nc, 0.0);
@@ -284,18 +287,9 @@ impl Multigrid {
     pub fn apply(&mut self, a: SymmetricCsr<'_>, r: &[f64], z: &mut [f64]) -> f64 {
         z.fill(0.0);
         if self.levels.is_empty() {
-            // One level: solved by its factor if it is small, else symmetric Gauss–Seidel.
-            match &self.coarse {
-                Some(c) => {
-                    self.coarse_rhs.copy_from_slice(r);
-                    c.solve_mut(&mut self.coarse_rhs);
-                    z.copy_from_slice(self.coarse_rhs.as_slice());
-                }
-                None => {
-                    gauss_seidel(a, &self.inv_diag, r, z, false);
-                    gauss_seidel(a, &self.inv_diag, r, z, true);
-                }
-            }
+            // One level: solved by its factor if it is small, else one symmetric sweep.
+            let (rhs, inv) = (&mut self.coarse_rhs, &self.inv_diag);
+            solve_coarsest(self.coarse.as_ref(), rhs, a, inv, r, z, 1);
             return dot(r, z);
         }
         // Down: smooth, restrict.
@@ -310,20 +304,15 @@ impl Multigrid {
             level.x.fill(0.0);
             let is_coarsest = k + 1 == depth;
             if is_coarsest {
-                match &self.coarse {
-                    Some(c) => {
-                        self.coarse_rhs.copy_from_slice(&level.b);
-                        c.solve_mut(&mut self.coarse_rhs);
-                        level.x.copy_from_slice(self.coarse_rhs.as_slice());
-                    }
-                    None => {
-                        for _ in 0..STALLED_SWEEPS {
-                            let m = level.a.view();
-                            gauss_seidel(m, &level.inv_diag, &level.b, &mut level.x, false);
-                            gauss_seidel(m, &level.inv_diag, &level.b, &mut level.x, true);
-                        }
-                    }
-                }
+                solve_coarsest(
+                    self.coarse.as_ref(),
+                    &mut self.coarse_rhs,
+                    level.a.view(),
+                    &level.inv_diag,
+                    &level.b,
+                    &mut level.x,
+                    STALLED_SWEEPS,
+                );
             } else {
                 presmooth(
                     level.a.view(),
@@ -354,21 +343,30 @@ impl Multigrid {
     }
 }
 
-/// `1/a_ii` of every row.
-fn inverse_diagonal(a: SymmetricCsr<'_>) -> Result<Vec<f64>, String> {
-    (0..a.n())
-        .map(|i| {
-            let d: f64 = (a.ptr[i]..a.ptr[i + 1])
-                .filter(|&k| a.idx[k] == i)
-                .map(|k| a.values[k])
-                .sum();
-            if d > 0.0 && d.is_finite() {
-                Ok(1.0 / d)
-            } else {
-                Err(format!("diagonal entry {i} is {d:e}, not positive"))
+/// `x = A⁻¹ b` on the coarsest level, by its dense factor, or without one `sweeps`
+/// symmetric Gauss–Seidel sweeps from `x = 0` (`rhs`: the factor's workspace).
+fn solve_coarsest(
+    factor: Option<&nalgebra::Cholesky<f64, nalgebra::Dyn>>,
+    rhs: &mut DVector<f64>,
+    a: SymmetricCsr<'_>,
+    inv_diag: &[f64],
+    b: &[f64],
+    x: &mut [f64],
+    sweeps: usize,
+) {
+    match factor {
+        Some(c) => {
+            rhs.copy_from_slice(b);
+            c.solve_mut(rhs);
+            x.copy_from_slice(rhs.as_slice());
+        }
+        None => {
+            for _ in 0..sweeps {
+                gauss_seidel(a, inv_diag, b, x, false);
+                gauss_seidel(a, inv_diag, b, x, true);
             }
-        })
-        .collect()
+        }
+    }
 }
 
 /// The aggregates of `a`'s strongly coupled unknowns into `aggregate` (one per unknown);

@@ -95,13 +95,30 @@ impl SymmetricCsr<'_> {
         }
     }
 
-    /// The diagonal entry of row `i` (0 if the row has none).
+    /// The diagonal entry of row `i` (0 if the row has none), in whatever order the row's
+    /// columns come (the multigrid's coarse levels keep theirs unsorted).
     fn diagonal(&self, i: usize) -> f64 {
         let row = self.ptr[i]..self.ptr[i + 1];
-        match self.idx[row.clone()].binary_search(&i) {
-            Ok(k) => self.values[row.start + k],
-            Err(_) => 0.0,
+        self.idx[row.clone()]
+            .iter()
+            .position(|&j| j == i)
+            .map_or(0.0, |k| self.values[row.start + k])
+    }
+
+    /// `1/a_ii` of every row into `out`.
+    ///
+    /// # Errors
+    /// A description of the first diagonal entry that is not positive and finite.
+    pub(crate) fn inverse_diagonal_into(&self, out: &mut Vec<f64>) -> Result<(), String> {
+        out.clear();
+        for i in 0..self.n() {
+            let d = self.diagonal(i);
+            if !(d > 0.0 && d.is_finite()) {
+                return Err(format!("diagonal entry {i} is {d:e}, not positive"));
+            }
+            out.push(1.0 / d);
         }
+        Ok(())
     }
 }
 
@@ -318,25 +335,13 @@ impl Pcg {
 
     /// The Jacobi preconditioner of `a`.
     fn jacobi(&mut self, a: SymmetricCsr<'_>) -> Result<(), String> {
-        self.inv_diag.clear();
-        for i in 0..a.n() {
-            let d = a.diagonal(i);
-            if !(d > 0.0 && d.is_finite()) {
-                return Err(format!("diagonal entry {i} is {d:e}, not positive"));
-            }
-            self.inv_diag.push(1.0 / d);
-        }
-        Ok(())
+        a.inverse_diagonal_into(&mut self.inv_diag)
     }
 
     /// The IC(0) factor of `a`, shifted if a pivot breaks down.
     fn factor(&mut self, a: SymmetricCsr<'_>) -> Result<(), String> {
-        for i in 0..a.n() {
-            let d = a.diagonal(i);
-            if !(d > 0.0 && d.is_finite()) {
-                return Err(format!("diagonal entry {i} is {d:e}, not positive"));
-            }
-        }
+        // The diagonal's check (the factor overwrites `inv_diag`).
+        a.inverse_diagonal_into(&mut self.inv_diag)?;
         self.shift = 0.0;
         let mut shift = 0.0;
         for _ in 0..20 {
@@ -400,11 +405,12 @@ impl Pcg {
 
 /// The model problem of the PPE solvers' tests and benchmarks: the Laplacian of a `k × k`
 /// unit lattice, each point coupled to every lattice neighbour within `radius` spacings with
-/// `-weight(i, j)/d²` (`weight` of the unordered pair, `i < j`, positive; `d` the distance), the
-/// points beyond the lattice Dirichlet (their couplings, `weight(i, usize::MAX)/d²`, added to
-/// the diagonal, as a free surface all round). Radius 1 is the 5-point Laplacian, 2.6 the M4 kernel's support at
-/// `h = 1.3 Δx` (about 20 neighbours, the PPE's pattern). Returns the compressed rows
-/// `(ptr, idx, values)` of a [`SymmetricCsr`].
+/// `-weight(i, j)/d²` (`weight` of the unordered pair, `i < j`, positive; `d` the
+/// distance), the points beyond the lattice Dirichlet (their couplings,
+/// `weight(i, usize::MAX)/d²`, added to the diagonal, as a free surface all round). Radius 1
+/// is the 5-point Laplacian, 2.6 the M4 kernel's support at `h = 1.3 Δx` (about 20
+/// neighbours, the PPE's pattern). Returns the compressed rows `(ptr, idx, values)` of a
+/// [`SymmetricCsr`].
 ///
 /// ```
 /// use floe_kernel::sparse::{SymmetricCsr, lattice_laplacian};
