@@ -49,14 +49,15 @@ pub enum Preconditioner {
 
 /// The system size from which [`Preconditioner::Automatic`] takes multigrid. CG to 1e-8 from
 /// zero on the PPE's pattern (`floe_kernel::sparse::lattice_laplacian`, radius 2.6), two
-/// threads (`cargo bench --bench pcg_lattice`): 2 304 unknowns IC(0) 22 iterations, 4.1 ms,
-/// multigrid 8, 6.8 ms; 9 216: 37 and 9 iterations, 27.9 and 22.3 ms; 36 864: 68 and 8,
-/// 169 and 91 ms. IC(0)'s iterations grow with the side of the domain, multigrid's do not;
+/// threads (`cargo bench --bench pcg_lattice`, one run): 2 304 unknowns IC(0) 22 iterations,
+/// 2.4 ms, multigrid 8, 4.5 ms; 9 216: 37 and 9 iterations, 21.3 and 17.3 ms; 36 864: 68 and
+/// 9, 152 and 72 ms. IC(0)'s iterations grow with the side of the domain, multigrid's do not;
 /// its set-up and serial Gauss–Seidel sweeps cost more per iteration, so it pays from a few
 /// thousand unknowns. On the paper scene's PPE (the first seconds of `seed_wave_ice`, two
 /// threads) CG took 59 and 10 iterations per step and the solve 17–19% less time per step
 /// with multigrid at Δx = 4 cm (9 500 unknowns), 113 and 11 iterations and 41–50% less at
-/// 2 cm (38 000).
+/// 2 cm (38 000), before the prolongator's truncation took a further 23% (4 cm) and 12%
+/// (2 cm) off the multigrid solve ([`floe_kernel::amg::TRUNCATION`]).
 pub const MULTIGRID_FROM: usize = 8192;
 
 /// Preconditioned conjugate gradient ([`floe_kernel::sparse::Pcg`]), warm started from `x`.

@@ -13,7 +13,8 @@
 //! 3. the tentative prolongator `P̂` (1 at each unknown's aggregate: the constants, which
 //!    the Laplacian nearly annihilates), smoothed by one damped Jacobi step,
 //!    `P = (I − ω D⁻¹ A) P̂` with `ω = (4/3)/ρ̄` and `ρ̄ = max_i Σ_j |a_ij|/a_ii ≥ ρ(D⁻¹A)`
-//!    (Gershgorin);
+//!    (Gershgorin), and truncated: entries below [`TRUNCATION`] times their row's largest are
+//!    dropped, the rest scaled to keep the row's sum;
 //! 4. the Galerkin coarse matrix `A_{k+1} = Pᵀ A_k P`.
 //!
 //! The cycle: forward Gauss–Seidel on `A_k x = b` from `x = 0`, the residual restricted by
@@ -31,6 +32,17 @@ use rayon::prelude::*;
 /// 1.38), against IC(0)'s 64: 0.05 has the fewest iterations for the least coarse-level
 /// work (this implementation: 10).
 pub const STRENGTH: f64 = 0.05;
+
+/// Prolongator truncation `τ`: a row of the smoothed `P` keeps the entries with
+/// `|p_ij| ≥ τ max_j |p_ij|`, scaled to the row's sum (Stüben 2001, §A.7: the small entries
+/// fill the Galerkin products without helping the interpolation). Measured on the paper
+/// scene's PPE, CG to 1e-8, one thread, two runs each: at Δx = 2 cm (38 559 unknowns)
+/// τ = 0, 0.05 and 0.1 took 11, 11 and 12 iterations, the set-up 54–63, 33–34 and 31–33 ms,
+/// the solve 118–131, 78–84 and 104–111 ms; at 4 cm (9 480 unknowns) 10, 11, 11 iterations,
+/// set-up 12.6–13.4, 9.4–9.6, 8.0–8.8 ms, solve 27.0–27.7, 23.0–23.2, 22.7–24.0 ms. On the
+/// model lattice of the tests (32², 64², 128²) the iterations are 8, 8, 9 untruncated, 8, 8,
+/// 10 at 0.05 and 8, 9, 11 at 0.1: 0.05 keeps the counts flat and takes 40% off the set-up.
+pub const TRUNCATION: f64 = 0.05;
 
 /// Coarsening stops at this many unknowns; the coarsest level is factored densely.
 pub const COARSEST: usize = 100;
@@ -141,6 +153,35 @@ impl RowBuilder {
             self.marker[c] = self.idx.len();
             self.idx.push(c);
             self.val.push(v);
+        }
+    }
+
+    /// Drops the current row's entries below `fraction` of its largest magnitude and scales
+    /// the rest to the row's former sum (unscaled if the kept entries sum to zero).
+    fn truncate(&mut self, fraction: f64) {
+        let row = self.start..self.idx.len();
+        let largest = self.val[row.clone()]
+            .iter()
+            .fold(0.0_f64, |m, v| m.max(v.abs()));
+        let sum: f64 = self.val[row.clone()].iter().sum();
+        let mut kept = self.start;
+        for k in row {
+            let c = self.idx[k];
+            if self.val[k].abs() < fraction * largest {
+                self.marker[c] = usize::MAX;
+            } else {
+                self.marker[c] = kept;
+                self.idx[kept] = c;
+                self.val[kept] = self.val[k];
+                kept += 1;
+            }
+        }
+        self.idx.truncate(kept);
+        self.val.truncate(kept);
+        let kept_sum: f64 = self.val[self.start..].iter().sum();
+        if kept_sum != 0.0 {
+            let scale = sum / kept_sum;
+            self.val[self.start..].iter_mut().for_each(|v| *v *= scale);
         }
     }
 }
@@ -446,7 +487,7 @@ fn aggregate(
 }
 
 /// `P = (I − ω D⁻¹ A) P̂` into `p`, with `P̂_i = e_{aggregate(i)}` and `ω = (4/3)/ρ̄`,
-/// `ρ̄ = max_i Σ_j |a_ij|/a_ii`.
+/// `ρ̄ = max_i Σ_j |a_ij|/a_ii`, each row truncated at [`TRUNCATION`].
 fn smoothed_prolongator(
     a: SymmetricCsr<'_>,
     inv_diag: &[f64],
@@ -470,6 +511,7 @@ fn smoothed_prolongator(
         for k in a.ptr[i]..a.ptr[i + 1] {
             row.add(aggregate[a.idx[k]], -w * a.values[k]);
         }
+        row.truncate(TRUNCATION);
     });
 }
 
@@ -585,4 +627,40 @@ fn add_product(m: &Csr, x: &[f64], y: &mut [f64]) {
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Truncation drops the small entries of the current row only, keeps its sum, and
+    /// leaves the accumulator consistent for the rows after it.
+    #[test]
+    fn truncation_keeps_the_row_sum_and_the_next_rows() {
+        let mut p = Csr::default();
+        p.build(2, 5, |i, row| {
+            if i == 0 {
+                for (c, v) in [(0, 1.0), (1, 0.5), (2, 0.01), (3, -0.02), (4, 0.3)] {
+                    row.add(c, v);
+                }
+                row.add(1, 0.25);
+                row.truncate(0.05);
+            } else {
+                // Columns dropped from and kept in row 0 start afresh here.
+                for (c, v) in [(2, 2.0), (1, 1.0), (2, 1.0)] {
+                    row.add(c, v);
+                }
+            }
+        });
+        assert_eq!(p.ptr, vec![0, 3, 5]);
+        assert_eq!(p.idx, vec![0, 1, 4, 2, 1]);
+        let scale = (1.0 + 0.75 + 0.01 - 0.02 + 0.3) / (1.0 + 0.75 + 0.3);
+        for (v, expected) in p
+            .val
+            .iter()
+            .zip([scale, 0.75 * scale, 0.3 * scale, 3.0, 1.0])
+        {
+            approx::assert_relative_eq!(*v, expected, max_relative = 1e-15);
+        }
+    }
 }

@@ -73,7 +73,8 @@ fn multigrid_iterations_do_not_grow_with_the_grid() {
         })
         .collect();
     let (amg, ic): (Vec<usize>, Vec<usize>) = counts.iter().copied().unzip();
-    // Measured 32², 64², 128²: multigrid 8, 8, 9 (levels down to 16, 64, 30 unknowns);
+    // Measured 32², 64², 128²: multigrid 8, 8, 10 (8, 8, 9 without the prolongator
+    // truncation; levels down to 16, 64, 30 unknowns);
     // IC(0) 17, 31, 58.
     assert!(
         amg.iter().all(|&n| n <= 15),
