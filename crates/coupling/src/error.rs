@@ -89,6 +89,24 @@ pub enum Error {
         /// The heat solver's error.
         source: floe_heat::Error,
     },
+    /// The coupling iterations of a step ended at their cap above the tolerance, and
+    /// [`Unconverged::Fail`](crate::Unconverged::Fail) was asked for.
+    #[error(
+        "step {step} (t = {time} s): the fluid–structure coupling did not converge in \
+         {iterations} iterations (residual {residual:e} > tolerance {tolerance:e})"
+    )]
+    CouplingNotConverged {
+        /// Step number (0-based) of the failed step.
+        step: u64,
+        /// Simulated time at the start of the failed step (s).
+        time: f64,
+        /// Iterations taken (the cap).
+        iterations: usize,
+        /// The last iteration's relative velocity residual.
+        residual: f64,
+        /// The tolerance it missed.
+        tolerance: f64,
+    },
     /// An observer failed.
     #[error("step {step} (t = {time} s): observer {index} failed: {message}")]
     Observer {

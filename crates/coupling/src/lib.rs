@@ -26,6 +26,6 @@ pub use error::{Error, Module, Result};
 pub use simulation::{
     CONTACT_OMEGA_DT, CouplingIterations, DtLimit, HeatState, InterfacePressure, InterfaceUpdate,
     InterfaceVelocity, Modules, Mooring, Observer, SCALE_BOUNDS, Simulation, SimulationBuilder,
-    SimulationState, Snapshot, SolidState, StepReport, WallSet, WallState,
+    SimulationState, Snapshot, SolidState, StepReport, Unconverged, WallSet, WallState,
     interface_pressure_force, interface_viscous_force, uniform_pressure_scale, wall_contact_force,
 };

@@ -15,7 +15,7 @@ mod state;
 
 pub use contact::{CONTACT_OMEGA_DT, wall_contact_force};
 use fixed_point::FixedPoint;
-pub use fixed_point::{InterfaceUpdate, InterfaceVelocity};
+pub use fixed_point::{InterfaceUpdate, InterfaceVelocity, Unconverged};
 pub use interface::{
     InterfacePressure, SCALE_BOUNDS, interface_pressure_force, interface_viscous_force,
     uniform_pressure_scale,
@@ -88,6 +88,10 @@ pub struct StepReport<const D: usize> {
     /// The last coupling iteration's relative velocity residual
     /// `rms(ṽ − v_b) / max(rms ṽ, |g| Δt)` (0 for the explicit coupling).
     pub coupling_residual: f64,
+    /// Whether the coupling iterations met their tolerance (`false` only when they ended at
+    /// `max_iterations` above it and [`Unconverged::Accept`] took the step; always `true`
+    /// for the explicit coupling).
+    pub coupling_converged: bool,
     /// Wall time of the structures' advance, all structures and iterations (s).
     pub structure_seconds: f64,
     /// Wall time of the whole coupled step (s); the fluid's and the heat's shares are in
@@ -313,7 +317,8 @@ type ThermalInit = (Box<dyn ThermalMaterial>, Vec<f64>);
 /// first update `v_b + ω_0 r_0`, then Aitken's dynamic relaxation or the quasi-Newton
 /// update). The first iteration hands the fluid the velocities at the step's start, so one
 /// iteration is the explicit coupling. It stops when `rms r ≤ tolerance · max(rms ṽ, |g| Δt)`
-/// or after `max_iterations`.
+/// or after `max_iterations`, where [`on_unconverged`](Self::on_unconverged) says whether
+/// the step is taken or fails.
 ///
 /// An incompressible fluid loads a light structure with its added mass at once: the
 /// explicit coupling amplifies a velocity error by about the added-mass ratio `m_a / m_s`
@@ -339,6 +344,10 @@ pub struct CouplingIterations {
     /// Which velocity of the structures is matched (default
     /// [`InterfaceVelocity::EndOfStep`]).
     pub velocity: InterfaceVelocity,
+    /// What a step does whose iterations end at `max_iterations` above the tolerance
+    /// (default [`Unconverged::Accept`]: taken, and reported in
+    /// [`StepReport::coupling_converged`]).
+    pub on_unconverged: Unconverged,
 }
 
 impl CouplingIterations {
@@ -366,6 +375,7 @@ impl Default for CouplingIterations {
             initial_relaxation: 0.5,
             update: InterfaceUpdate::Aitken,
             velocity: InterfaceVelocity::EndOfStep,
+            on_unconverged: Unconverged::Accept,
         }
     }
 }
@@ -1085,6 +1095,16 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
             self.rewind(start)?;
         };
         let (step, time) = (self.steps, self.time);
+        let converged = start.is_none() || residual <= c.tolerance;
+        if !converged && c.on_unconverged == Unconverged::Fail {
+            return Err(Error::CouplingNotConverged {
+                step,
+                time,
+                iterations,
+                residual,
+                tolerance: c.tolerance,
+            });
+        }
         // 4b. The fluid moved out of the structures where they are at the step's end.
         let squeezed = self
             .push_fluid_out_of_structures()
@@ -1132,6 +1152,7 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
             converted_mass,
             coupling_iterations: iterations,
             coupling_residual: residual,
+            coupling_converged: converged,
             structure_seconds,
             step_seconds: started.elapsed().as_secs_f64(),
         })

@@ -248,6 +248,9 @@ pub struct Costs {
     /// The structures' sub-steps, summed over the steps (the largest of any structure per
     /// step, `floe_coupling::StepReport::max_substeps`).
     pub substeps: u64,
+    /// Steps taken with their coupling iterations unconverged at the cap
+    /// (`floe_coupling::StepReport::coupling_converged` false).
+    pub unconverged: u64,
 }
 
 /// What a [`Recorder`] carries over into a resumed run (saved in the checkpoint): how many
@@ -547,6 +550,7 @@ impl Observer<SceneKernel, 2> for Recorder {
         self.costs.ppe_iterations += report.fluid.iterations as u64;
         self.costs.coupling_iterations += report.coupling_iterations as u64;
         self.costs.substeps += report.max_substeps as u64;
+        self.costs.unconverged += u64::from(!report.coupling_converged);
         if let Some(h) = &report.heat {
             self.melted = h.melted_mass;
         }

@@ -70,6 +70,7 @@ impl RunSummary {
                 per_step(c.coupling_iterations, c.steps),
             ),
             ("structure_substeps_per_step", per_step(c.substeps, c.steps)),
+            ("unconverged_coupling_steps", c.unconverged.to_string()),
             ("threads", rayon::current_num_threads().to_string()),
             ("stopped_at_step_limit", self.stopped.to_string()),
             (

@@ -305,6 +305,11 @@ pub struct CouplingSpec {
     /// The structures' velocity the iterations match.
     #[serde(default)]
     pub velocity: VelocitySpec,
+    /// What a step does whose iterations end unconverged at `iterations` (left out of the
+    /// written TOML at its default, so that scenes and their checkpoints' hashes from before
+    /// the key stay the same).
+    #[serde(default, skip_serializing_if = "UnconvergedSpec::is_default")]
+    pub on_unconverged: UnconvergedSpec,
 }
 
 fn default_relaxation() -> f64 {
@@ -327,6 +332,7 @@ impl Default for CouplingSpec {
             tolerance: default_tolerance(),
             update: UpdateSpec::default(),
             velocity: VelocitySpec::default(),
+            on_unconverged: UnconvergedSpec::default(),
         }
     }
 }
@@ -359,8 +365,31 @@ impl CouplingSpec {
                 VelocitySpec::End => floe_coupling::InterfaceVelocity::EndOfStep,
                 VelocitySpec::Mean => floe_coupling::InterfaceVelocity::StepMean,
             },
+            on_unconverged: match self.on_unconverged {
+                UnconvergedSpec::Accept => floe_coupling::Unconverged::Accept,
+                UnconvergedSpec::Fail => floe_coupling::Unconverged::Fail,
+            },
             ..floe_coupling::CouplingIterations::default()
         }
+    }
+}
+
+/// `[coupling] on_unconverged`: `"accept"` (`floe_coupling::Unconverged::Accept`: the step is
+/// taken and counted in the summary's `unconverged_coupling_steps`) or `"fail"`
+/// (`Unconverged::Fail`: the run stops with an error and a checkpoint of the step before).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum UnconvergedSpec {
+    /// Take the step.
+    #[default]
+    Accept,
+    /// Fail the run.
+    Fail,
+}
+
+impl UnconvergedSpec {
+    fn is_default(&self) -> bool {
+        *self == Self::default()
     }
 }
 

@@ -39,6 +39,47 @@ pub enum InterfaceVelocity {
     StepMean,
 }
 
+/// What a step whose coupling iterations end at
+/// [`max_iterations`](super::CouplingIterations::max_iterations) with the residual above the
+/// tolerance does ([`CouplingIterations::on_unconverged`](super::CouplingIterations)).
+///
+/// Halving the step is not offered: the Dirichlet–Neumann iteration's contraction under an
+/// incompressible fluid's added mass does not depend on `Δt` (Causin, Gerbeau & Nobile 2005),
+/// so a smaller step converges no better; more iterations, a smaller `ω₀`, the quasi-Newton
+/// update or the step-mean velocity do.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Unconverged {
+    /// Take the step as the last iteration left it; its
+    /// [`StepReport::coupling_converged`](super::StepReport::coupling_converged) is `false`.
+    #[default]
+    Accept,
+    /// Fail with [`Error::CouplingNotConverged`](crate::Error::CouplingNotConverged); the
+    /// simulation keeps the state before the step.
+    Fail,
+}
+
+impl std::str::FromStr for Unconverged {
+    type Err = String;
+
+    /// `accept` or `fail`.
+    ///
+    /// ```
+    /// use floe_coupling::Unconverged;
+    /// assert_eq!("fail".parse(), Ok(Unconverged::Fail));
+    /// assert_eq!("accept".parse(), Ok(Unconverged::Accept));
+    /// assert!("halve".parse::<Unconverged>().is_err());
+    /// ```
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "accept" => Ok(Self::Accept),
+            "fail" => Ok(Self::Fail),
+            _ => Err(format!(
+                "'{s}' is not an unconverged-step policy (accept or fail)"
+            )),
+        }
+    }
+}
+
 impl std::str::FromStr for InterfaceVelocity {
     type Err = String;
 

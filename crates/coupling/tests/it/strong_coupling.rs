@@ -8,7 +8,7 @@ use floe_coupling::cases::{
     ElasticGate, ElasticGateRun, FloatingBox, FloatingBoxRun, elastic_gate, floating_box,
     heave_period, heave_period_estimate, tank_heave,
 };
-use floe_coupling::{CouplingIterations, InterfaceUpdate};
+use floe_coupling::{CouplingIterations, Error, InterfaceUpdate, Unconverged};
 use floe_elastic::{ClampModel, ElasticParams, GradientOrder};
 use floe_isph::PpeSource;
 
@@ -16,6 +16,14 @@ use floe_isph::PpeSource;
 /// 0.2 m of water, 20 particles over the depth, free) at density ratio 0.2, released at its
 /// draft rounded to the lattice, for 1.5 s, with at most `iterations` coupling iterations.
 fn light_box(iterations: usize) -> (FloatingBox, floe_coupling::Result<FloatingBoxRun>) {
+    light_box_with(CouplingIterations::up_to(iterations), 1.5)
+}
+
+/// [`light_box`] with the given coupling iterations, for `t_end` seconds.
+fn light_box_with(
+    coupling: CouplingIterations,
+    t_end: f64,
+) -> (FloatingBox, floe_coupling::Result<FloatingBoxRun>) {
     let case = FloatingBox {
         tank_width: 0.6,
         depth: 0.2,
@@ -23,10 +31,10 @@ fn light_box(iterations: usize) -> (FloatingBox, floe_coupling::Result<FloatingB
         density_ratio: 0.2,
         initial_draft: 0.02,
         n_depth: 20,
-        t_end: 1.5,
+        t_end,
         free: true,
         relaxation: 1.0,
-        coupling: CouplingIterations::up_to(iterations),
+        coupling,
         sway: None,
         lid: None,
         cavitation_pressure: f64::NEG_INFINITY,
@@ -86,6 +94,47 @@ fn iterated_coupling_floats_a_light_box() {
     );
     assert!((draft / run.archimedes - 1.0).abs() < 0.02);
     assert!((period / estimate - 1.0).abs() < 0.10);
+}
+
+/// Two iterations cannot meet a tolerance of 1e-12 on the light box: by default each step is
+/// taken with its residual above the tolerance in the report; with [`Unconverged::Fail`] the
+/// first step fails with a typed error naming the step, the iterations and the residual.
+#[test]
+fn a_coupling_that_ends_at_its_cap_is_reported_or_fails() {
+    let capped = CouplingIterations {
+        max_iterations: 2,
+        tolerance: 1e-12,
+        ..CouplingIterations::default()
+    };
+    let (_, run) = light_box_with(capped, 0.05);
+    let run = run.expect("the capped steps are taken");
+    assert!(!run.samples.is_empty());
+    for s in &run.samples {
+        assert!(
+            s.coupling.0 == 2 && s.coupling.1 > capped.tolerance,
+            "t = {}: {} iterations, residual {:e}",
+            s.t,
+            s.coupling.0,
+            s.coupling.1
+        );
+    }
+    let failing = CouplingIterations {
+        on_unconverged: Unconverged::Fail,
+        ..capped
+    };
+    match light_box_with(failing, 0.05).1 {
+        Err(Error::CouplingNotConverged {
+            step: 0,
+            time,
+            iterations: 2,
+            residual,
+            tolerance,
+        }) => {
+            assert_eq!(time, 0.0);
+            assert!(residual > tolerance && tolerance == capped.tolerance);
+        }
+        other => panic!("expected the first step to fail unconverged, got {other:?}"),
+    }
 }
 
 /// The elastic gate (Antoci et al. 2007; 3 particles across, `E = 7.8 MPa`, `ν = 0.47`, the

@@ -2,6 +2,7 @@
 //! the run (row and column counts, particle counts, picture size); no temporary file is left.
 
 use floe_scenario::scene::PlateModel;
+use floe_scenario::scene::UnconvergedSpec;
 use floe_scenario::{Scene, run_scene};
 use std::path::Path;
 
@@ -195,4 +196,36 @@ fn failed_run_keeps_its_records() {
         "walls are not in it"
     );
     assert_eq!(data_array(&vtu, "position").len(), 3 * n);
+}
+
+/// `[coupling] on_unconverged`: the small tank's light plate with two iterations to a
+/// tolerance of 1e-12 ends every step at the cap; `"accept"` (the default) takes them and
+/// the summary counts them, `"fail"` stops the run at the first step with the coupling's
+/// error in `failure.txt`.
+#[test]
+fn unconverged_coupling_steps_are_counted_or_stop_the_run() {
+    let mut scene = Scene::load("small_tank").unwrap();
+    scene.coupling.iterations = 2;
+    scene.coupling.tolerance = 1e-12;
+    scene.time.t_end = 0.03;
+    scene.time.snapshot_interval = 0.0;
+    let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join("run_small_tank_unconverged");
+    let _ = std::fs::remove_dir_all(&out);
+    let summary = run_scene(&scene, &out, &mut []).unwrap();
+    assert_eq!(summary.failure, None);
+    assert!(summary.steps > 0);
+    let csv = std::fs::read_to_string(out.join("summary.csv")).unwrap();
+    assert!(
+        csv.contains(&format!("unconverged_coupling_steps,{}", summary.steps)),
+        "{csv}"
+    );
+    scene.coupling.on_unconverged = UnconvergedSpec::Fail;
+    let _ = std::fs::remove_dir_all(&out);
+    let summary = run_scene(&scene, &out, &mut []).unwrap();
+    assert_eq!(summary.steps, 0);
+    let failure = std::fs::read_to_string(out.join("failure.txt")).unwrap();
+    assert!(
+        failure.contains("did not converge in 2 iterations") && failure.contains("step 0"),
+        "{failure}"
+    );
 }

@@ -1,7 +1,7 @@
 //! Scenes: the bundled files load and build, the paper's file is the Rust scene, TOML round
 //! trips, every rule of `floe check` rejects with the key named, and the loader never panics.
 
-use floe_scenario::scene::BUNDLED;
+use floe_scenario::scene::{BUNDLED, UnconvergedSpec};
 use floe_scenario::{Error, Scene};
 use proptest::prelude::*;
 
@@ -66,6 +66,35 @@ fn coupling_iterations_from_the_scene_reach_the_simulation() {
         );
         assert!(report.coupling_residual <= scene.coupling.tolerance);
     }
+}
+
+/// `[coupling] on_unconverged` parses, round-trips, is left out of the written TOML at its
+/// default (so the scene hashes of checkpoints written before the key still match), and an
+/// unknown policy names the key.
+#[test]
+fn the_unconverged_policy_parses_and_stays_out_of_default_scenes() {
+    let text = seed().replace(
+        "relaxation = 0.5",
+        "relaxation = 0.5\non_unconverged = \"fail\"",
+    );
+    let scene = Scene::from_toml(&text, "seed").unwrap();
+    assert_eq!(scene.coupling.on_unconverged, UnconvergedSpec::Fail);
+    assert_eq!(
+        scene.coupling.iterations().on_unconverged,
+        floe_coupling::Unconverged::Fail
+    );
+    let written = scene.to_toml().unwrap();
+    assert!(written.contains("on_unconverged = \"fail\""), "{written}");
+    assert_eq!(Scene::from_toml(&written, "seed").unwrap(), scene);
+    for (name, file) in BUNDLED {
+        let written = Scene::from_toml(file, name).unwrap().to_toml().unwrap();
+        assert!(!written.contains("on_unconverged"), "{name}: {written}");
+    }
+    let msg = rejection(&seed().replace("relaxation = 0.5", "on_unconverged = \"halve\""));
+    assert!(
+        msg.contains("on_unconverged") && msg.contains("halve"),
+        "{msg}"
+    );
 }
 
 #[test]
