@@ -1002,21 +1002,28 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
                 }
                 // F_a, Ḟ_a and the hourglass sums C_a = Σ_b w_ab x_ab ⊗ X_ab and
                 // s_a = Σ_b w_ab |x_ab|².
-                let (mut f, mut fdot) = (Matrix::<D>::zeros(), Matrix::<D>::zeros());
-                let mut c_hg = Matrix::<D>::zeros();
+                // Summed in plain arrays: with nalgebra's matrices as the sums the compiler
+                // kept one on the stack, a store-to-load chain through every pair; the arrays
+                // take 26–46% off a sub-step of 10⁴ particles and 10–40% off one of 625 (one
+                // and two threads, `cargo bench --bench elastic_substep`), with the same
+                // result to the bit.
+                let (mut f, mut fdot, mut c_hg) = ([[0.0; D]; D], [[0.0; D]; D], [[0.0; D]; D]);
                 let mut s_hg = 0.0;
+                let (xa, va) = (x[a], v[a]);
                 for k in offsets[a]..offsets[a + 1] {
                     let b = nbr[k] as usize;
-                    let dx = x[b] - x[a];
-                    f += dx * g_ab[k].transpose();
+                    let (dx, g) = (x[b] - xa, g_ab[k]);
+                    outer_add(&mut f, &dx, &g);
                     if rate {
-                        fdot += (v[b] - v[a]) * g_ab[k].transpose();
+                        outer_add(&mut fdot, &(v[b] - va), &g);
                     }
                     if kappa > 0.0 {
-                        c_hg += dx * (pair_x[k] * hw[k]).transpose();
+                        outer_add(&mut c_hg, &dx, &(pair_x[k] * hw[k]));
                         s_hg += hw[k] * dx.norm_squared();
                     }
                 }
+                let matrix = |m: &[[f64; D]; D]| Matrix::<D>::from_fn(|i, j| m[i][j]);
+                let (f, fdot, c_hg) = (matrix(&f), matrix(&fdot), matrix(&c_hg));
                 let (p, det) = match stress(a, &f, &fdot) {
                     Ok(pd) => pd,
                     Err(e) => return Some(e),
@@ -1337,5 +1344,15 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> Structure<D> for Ela
         self.pair_gradients();
         self.forces_valid = false;
         Ok(())
+    }
+}
+
+/// `m += u ⊗ w`, entry by entry (`m_ij += u_i w_j`, the order of nalgebra's `m += u * wᵀ`).
+#[inline(always)]
+fn outer_add<const D: usize>(m: &mut [[f64; D]; D], u: &Vector<D>, w: &Vector<D>) {
+    for (i, row) in m.iter_mut().enumerate() {
+        for (j, e) in row.iter_mut().enumerate() {
+            *e += u[i] * w[j];
+        }
     }
 }
