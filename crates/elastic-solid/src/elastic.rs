@@ -925,19 +925,26 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
                 } else {
                     // The own-particle parts by the reference sums: Σ_b T_a g_ab =
                     // T_a Σ_b g_ab, Σ_b w_ab (F_a X_ab − x_ab) = F_a Σ_b w_ab X_ab − Σ_b w_ab x_ab.
-                    let mut f = pair_stress[a] * gradient_sum[a];
-                    let (mut eps_b, mut wx) = (Vector::<D>::zeros(), Vector::<D>::zeros());
+                    // The sums in plain arrays, as in `linear_stress`.
+                    let mut f: [f64; D] = (pair_stress[a] * gradient_sum[a]).into();
+                    let (mut eps_b, mut wx) = ([0.0; D], [0.0; D]);
+                    let xa = x[a];
                     for k in offsets[a]..offsets[a + 1] {
                         let b = nbr[k] as usize;
-                        f -= pair_stress[b] * g_ba[k];
+                        sub_from(&mut f, &(pair_stress[b] * g_ba[k]));
                         if kappa > 0.0 {
-                            let wxab = (x[b] - x[a]) * hw[k];
-                            wx += wxab;
+                            let wxab = (x[b] - xa) * hw[k];
+                            add_to(&mut wx, &wxab);
                             if !detached[b] {
-                                eps_b += defgrad[b] * (pair_x[k] * hw[k]) - wxab;
+                                add_to(&mut eps_b, &(defgrad[b] * (pair_x[k] * hw[k]) - wxab));
                             }
                         }
                     }
+                    let (mut f, mut eps_b, wx) = (
+                        Vector::<D>::from(f),
+                        Vector::<D>::from(eps_b),
+                        Vector::<D>::from(wx),
+                    );
                     if kappa > 0.0 {
                         if !detached[a] {
                             eps_b += defgrad[a] * weighted_offset[a] - wx;
@@ -1354,5 +1361,21 @@ fn outer_add<const D: usize>(m: &mut [[f64; D]; D], u: &Vector<D>, w: &Vector<D>
         for (j, e) in row.iter_mut().enumerate() {
             *e += u[i] * w[j];
         }
+    }
+}
+
+/// `a += u`, entry by entry.
+#[inline(always)]
+fn add_to<const D: usize>(a: &mut [f64; D], u: &Vector<D>) {
+    for (e, v) in a.iter_mut().zip(u.iter()) {
+        *e += v;
+    }
+}
+
+/// `a -= u`, entry by entry.
+#[inline(always)]
+fn sub_from<const D: usize>(a: &mut [f64; D], u: &Vector<D>) {
+    for (e, v) in a.iter_mut().zip(u.iter()) {
+        *e -= v;
     }
 }
