@@ -18,7 +18,7 @@
 //!
 //! What the document says of a run comes from the run's record,
 //! `DOC/seed-study/runs/dx<Δx>_<scene>.toml` (committed with the document): a run's numbers,
-//! its cost and the commit it ran from. Analysing a folder writes its record, unless the
+//! its cost, the commit it ran from and the machine it ran on. Analysing a folder writes its record, unless the
 //! record there reached further; a run whose record reached `--t-end` (or failed) is not run
 //! again: delete its record to run it again. So the study can be grown run by run on machines
 //! that do not keep the folders, and `--no-run` on a clean clone writes the document again
@@ -212,12 +212,13 @@ fn ensure_run(scene: &Scene, dir: &Path, deadline: Option<Instant>) -> Result<()
         scene.resolution.dx
     );
     let start = Instant::now();
-    let commit = checkout_commit();
+    let (commit, machine) = (checkout_commit(), machine());
     let mut progress = Progress {
         next: 0.0,
         start,
         before: before.clone(),
         commit: commit.clone(),
+        machine: machine.clone(),
         dir: dir.to_path_buf(),
         deadline,
     };
@@ -235,6 +236,7 @@ fn ensure_run(scene: &Scene, dir: &Path, deadline: Option<Instant>) -> Result<()
             start.elapsed().as_secs_f64(),
             rayon::current_num_threads(),
             &commit,
+            &machine,
         )
         .write(dir)?;
     match summary.failure {
@@ -255,6 +257,8 @@ struct Progress {
     before: StudyRun,
     /// The checkout's commit ([`checkout_commit`]).
     commit: String,
+    /// This [`machine`].
+    machine: String,
     dir: PathBuf,
     deadline: Option<Instant>,
 }
@@ -277,6 +281,7 @@ impl Observer<SceneKernel, 2> for Progress {
                     self.start.elapsed().as_secs_f64(),
                     rayon::current_num_threads(),
                     &self.commit,
+                    &self.machine,
                 )
                 .write(&self.dir)
                 .map_err(|e| e.to_string())?;
@@ -336,6 +341,8 @@ struct StudyRun {
     threads: usize,
     /// `git describe` of the checkout each segment ran from, `+`-joined where they differ.
     commit: String,
+    /// The [`machine`] each segment ran on, `+`-joined where they differ.
+    machine: String,
 }
 
 impl StudyRun {
@@ -349,6 +356,7 @@ impl StudyRun {
                 "" => "unknown".to_string(),
                 c => c.to_string(),
             },
+            machine: s.text("machine").to_string(),
         })
     }
 
@@ -360,33 +368,39 @@ impl StudyRun {
             segments: 1,
             threads: s.get("threads")? as usize,
             commit: "unknown".to_string(),
+            machine: String::new(),
         })
     }
 
     /// This study run with one more segment of `wall_s` on `threads`, run from commit
-    /// `now`.
-    fn add(self, wall_s: f64, threads: usize, now: &str) -> Self {
-        let commit = if self.commit.is_empty() || self.commit == now {
-            now.to_string()
-        } else if self.commit.ends_with(&format!("+{now}")) {
-            self.commit
-        } else {
-            format!("{}+{now}", self.commit)
-        };
+    /// `now` on `machine`.
+    fn add(self, wall_s: f64, threads: usize, now: &str, machine: &str) -> Self {
         Self {
             wall_s: self.wall_s + wall_s,
             segments: self.segments + 1,
             threads: self.threads.max(threads),
-            commit,
+            commit: joined(self.commit, now),
+            machine: joined(self.machine, machine),
         }
     }
 
     fn write(&self, dir: &Path) -> Result<(), Failure> {
         let text = format!(
-            "quantity,value\nwall_s,{}\nsegments,{}\nthreads,{}\ncommit,{}\n",
-            self.wall_s, self.segments, self.threads, self.commit
+            "quantity,value\nwall_s,{}\nsegments,{}\nthreads,{}\ncommit,{}\nmachine,{}\n",
+            self.wall_s, self.segments, self.threads, self.commit, self.machine
         );
         Ok(write_atomic(&dir.join("study_run.csv"), text.as_bytes())?)
+    }
+}
+
+/// `so_far` with `now` appended after a `+` unless it already ends with it.
+fn joined(so_far: String, now: &str) -> String {
+    if so_far.is_empty() || so_far == now {
+        now.to_string()
+    } else if so_far.ends_with(&format!("+{now}")) {
+        so_far
+    } else {
+        format!("{so_far}+{now}")
     }
 }
 
@@ -461,6 +475,10 @@ struct Record {
     scene: String,
     /// `git describe` of the checkout that ran it (`+`-joined over continued segments).
     commit: String,
+    /// The [`machine`] it ran on (`+`-joined over continued segments; empty in records
+    /// written before the field).
+    #[serde(default)]
+    machine: String,
     /// Fluid, wall and ice particles.
     particles: [usize; 3],
     steps: f64,
@@ -550,6 +568,7 @@ impl Record {
         RunResult {
             scene: scene.clone(),
             commit: self.commit.clone(),
+            machine: self.machine.clone(),
             particles: self.particles,
             steps: self.steps,
             reached: self.reached,
@@ -576,6 +595,8 @@ struct RunResult {
     scene: Scene,
     /// `git describe` of the checkout that ran it.
     commit: String,
+    /// The machine it ran on ([`Record::machine`]).
+    machine: String,
     particles: [usize; 3],
     steps: f64,
     reached: f64,
@@ -707,6 +728,7 @@ fn analyse(scene: &Scene, dir: &Path, doc: &Path) -> Result<Record, Failure> {
     Ok(Record {
         scene: format!("{:016x}", scene_hash(scene)?),
         commit: cost.commit,
+        machine: cost.machine,
         particles: [
             summary.get("fluid_particles")? as usize,
             summary.get("wall_particles")? as usize,
@@ -1107,7 +1129,7 @@ fn machine() -> String {
         })
         .unwrap_or_else(|| "unknown CPU".into());
     let cores = std::thread::available_parallelism().map_or(0, usize::from);
-    format!("{cpu}, {cores} cores")
+    format!("{cpu} ({cores} cores)")
 }
 
 /// `seed-study.md`.
@@ -1136,7 +1158,8 @@ fn write_doc(args: &Args, runs: &[RunResult]) -> Result<(), Failure> {
          which leaves heave, pitch and bending free but stops the wave drift that otherwise \
          carries it onto the beach within the 300 s. The still-water twin has no piston and \
          a free plate (no drift force to hold); the rigid variants replace the elastic plate \
-         by a rigid one. Machine: {}.\n",
+         by a rigid one. Each run's machine is in the table of runs; this page was \
+         written on {}.\n",
         args.t_end,
         machine()
     )?;
@@ -1165,13 +1188,13 @@ fn write_doc(args: &Args, runs: &[RunResult]) -> Result<(), Failure> {
     writeln!(w, "## Runs and their cost\n")?;
     writeln!(
         w,
-        "| case | Δx (m) | fluid / wall / ice particles | steps | reached (s) | wall time | threads | µs per particle-step | fluid share | commit |"
+        "| case | Δx (m) | fluid / wall / ice particles | steps | reached (s) | wall time | threads | µs per particle-step | fluid share | commit | machine |"
     )?;
-    writeln!(w, "|---|---|---|---|---|---|---|---|---|---|")?;
+    writeln!(w, "|---|---|---|---|---|---|---|---|---|---|---|")?;
     for r in runs {
         writeln!(
             w,
-            "| {} | {} | {} / {} / {} | {} | {:.1}{} | {:.0} s ({:.1} h) | {} | {:.2} | {:.0}% | {} |",
+            "| {} | {} | {} / {} / {} | {} | {:.1}{} | {:.0} s ({:.1} h) | {} | {:.2} | {:.0}% | {} | {} |",
             r.label(),
             r.dx(),
             r.particles[0],
@@ -1189,7 +1212,12 @@ fn write_doc(args: &Args, runs: &[RunResult]) -> Result<(), Failure> {
             r.threads,
             r.cost(),
             100.0 * r.fluid_share,
-            r.commit
+            r.commit,
+            if r.machine.is_empty() {
+                "not recorded"
+            } else {
+                &r.machine
+            }
         )?;
     }
     writeln!(
