@@ -58,28 +58,6 @@ pub enum Unconverged {
     Fail,
 }
 
-impl std::str::FromStr for Unconverged {
-    type Err = String;
-
-    /// `accept` or `fail`.
-    ///
-    /// ```
-    /// use floe_coupling::Unconverged;
-    /// assert_eq!("fail".parse(), Ok(Unconverged::Fail));
-    /// assert_eq!("accept".parse(), Ok(Unconverged::Accept));
-    /// assert!("halve".parse::<Unconverged>().is_err());
-    /// ```
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        match s {
-            "accept" => Ok(Self::Accept),
-            "fail" => Ok(Self::Fail),
-            _ => Err(format!(
-                "'{s}' is not an unconverged-step policy (accept or fail)"
-            )),
-        }
-    }
-}
-
 impl std::str::FromStr for InterfaceVelocity {
     type Err = String;
 
