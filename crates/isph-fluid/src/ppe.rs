@@ -11,6 +11,10 @@
 
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use floe_kernel::NeighbourList;
+use rayon::prelude::*;
+
+/// Rows per parallel work item of the assembly.
+const ROW_BLOCK: usize = 256;
 
 /// Marker of a particle that is not an unknown (Dirichlet).
 pub(crate) const DIRICHLET: usize = usize::MAX;
@@ -27,8 +31,6 @@ pub struct PpeSystem {
     pub(crate) values: Vec<f64>,
     pub(crate) rhs: Vec<f64>,
     pub(crate) solution: Vec<f64>,
-    /// Scratch for one sorted row.
-    row: Vec<(usize, f64)>,
     /// Scratch of the group search: visited flags and the current group.
     group: Vec<bool>,
     members: Vec<usize>,
@@ -112,34 +114,72 @@ impl PpeSystem {
         pinned
     }
 
-    /// Assembles the matrix: for each unknown `u` (fluid particle `i`), `row(i, push)` is
-    /// called and must `push(j, c_ij)` for every fluid neighbour `j`; the diagonal is the sum of
-    /// all `c_ij` (Dirichlet neighbours included).
-    pub(crate) fn assemble(&mut self, mut row: impl FnMut(usize, &mut dyn FnMut(usize, f64))) {
+    /// Assembles the matrix on the neighbour pattern `list`: row `u` (fluid particle `i`)
+    /// holds `-c_ij` for every neighbour `j` that is an unknown and the diagonal `Σ_j c_ij`
+    /// over all neighbours (Dirichlet ones included), with `c_ij = coefficient(i, j)`;
+    /// columns ascending. In parallel over blocks of rows: a first pass counts each row's
+    /// entries, a second fills the rows in place (the same matrix, bit for bit, on any
+    /// number of threads).
+    pub(crate) fn assemble(
+        &mut self,
+        list: &NeighbourList,
+        coefficient: impl Fn(usize, usize) -> f64 + Sync,
+    ) {
+        let n = self.particle.len();
+        let (unknown, particle) = (&self.unknown, &self.particle);
         self.col_ptr.clear();
-        self.row_idx.clear();
-        self.values.clear();
         self.col_ptr.push(0);
-        for u in 0..self.particle.len() {
-            let i = self.particle[u];
-            self.row.clear();
-            let mut diagonal = 0.0;
-            let unknown = &self.unknown;
-            let entries = &mut self.row;
-            row(i, &mut |j, c| {
-                diagonal += c;
-                if unknown[j] != DIRICHLET {
-                    entries.push((unknown[j], -c));
-                }
-            });
-            self.row.push((u, diagonal));
-            self.row.sort_unstable_by_key(|e| e.0);
-            for &(col, v) in &self.row {
-                self.row_idx.push(col);
-                self.values.push(v);
-            }
-            self.col_ptr.push(self.row_idx.len());
+        self.col_ptr.par_extend(particle.par_iter().map(|&i| {
+            1 + list
+                .neighbours(i)
+                .iter()
+                .filter(|&&j| unknown[j as usize] != DIRICHLET)
+                .count()
+        }));
+        for u in 0..n {
+            self.col_ptr[u + 1] += self.col_ptr[u];
         }
+        let nnz = self.col_ptr[n];
+        self.row_idx.resize(nnz, 0);
+        self.values.resize(nnz, 0.0);
+        // Disjoint slices of the output per block of rows.
+        let col_ptr = &self.col_ptr;
+        let mut blocks = Vec::with_capacity(n.div_ceil(ROW_BLOCK));
+        let (mut idx, mut val) = (&mut self.row_idx[..], &mut self.values[..]);
+        for first in (0..n).step_by(ROW_BLOCK) {
+            let rows = first..(first + ROW_BLOCK).min(n);
+            let len = col_ptr[rows.end] - col_ptr[first];
+            let (block_idx, rest_idx) = std::mem::take(&mut idx).split_at_mut(len);
+            let (block_val, rest_val) = std::mem::take(&mut val).split_at_mut(len);
+            (idx, val) = (rest_idx, rest_val);
+            blocks.push((rows, block_idx, block_val));
+        }
+        blocks.into_par_iter().for_each_init(
+            Vec::new,
+            |entries: &mut Vec<(usize, f64)>, (rows, idx, val)| {
+                let mut at = 0;
+                for u in rows {
+                    let i = particle[u];
+                    entries.clear();
+                    let mut diagonal = 0.0;
+                    for &j in list.neighbours(i) {
+                        let j = j as usize;
+                        let c = coefficient(i, j);
+                        diagonal += c;
+                        if unknown[j] != DIRICHLET {
+                            entries.push((unknown[j], -c));
+                        }
+                    }
+                    entries.push((u, diagonal));
+                    entries.sort_unstable_by_key(|e| e.0);
+                    for &(col, v) in entries.iter() {
+                        idx[at] = col;
+                        val[at] = v;
+                        at += 1;
+                    }
+                }
+            },
+        );
     }
 
     /// The matrix as a faer CSC view (symmetric: the CSR rows built are its columns).

@@ -701,12 +701,9 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
             .rhs
             .extend(self.ppe.particle.iter().map(|&i| self.scalar[i]));
         let (list, periodicity) = (&self.list, &self.periodicity);
-        self.ppe.assemble(|i, push| {
-            for &j in list.neighbours(i) {
-                let j = j as usize;
-                let r = periodicity.displacement(&x[i], &x[j]).norm();
-                push(j, coefficient(mass[i], mass[j], rho0, r));
-            }
+        self.ppe.assemble(list, |i, j| {
+            let r = periodicity.displacement(&x[i], &x[j]).norm();
+            coefficient(mass[i], mass[j], rho0, r)
         });
         Ok(())
     }
