@@ -129,7 +129,7 @@ impl Csr {
     }
 }
 
-/// Rows per rayon task in the set-up's matrix products.
+/// Rows per rayon task in the set-up's matrix products and the cycle's row-wise steps.
 const ROWS_PER_TASK: usize = 2048;
 
 /// One chunk of rows being built: Gustavson's sparse accumulator (`marker[c]` is where
@@ -595,7 +595,7 @@ fn presmooth(a: SymmetricCsr<'_>, inv_diag: &[f64], b: &[f64], x: &mut [f64], r:
         }
         x[i] = s * inv_diag[i];
     }
-    for (i, ri) in r.iter_mut().enumerate() {
+    for_each_row(r, |i, ri| {
         let mut s = 0.0;
         for k in a.ptr[i]..a.ptr[i + 1] {
             let j = a.idx[k];
@@ -604,24 +604,44 @@ fn presmooth(a: SymmetricCsr<'_>, inv_diag: &[f64], b: &[f64], x: &mut [f64], r:
             }
         }
         *ri = s;
-    }
+    });
 }
 
 /// `y = m x`.
 fn multiply(m: &Csr, x: &[f64], y: &mut [f64]) {
-    for (i, yi) in y.iter_mut().enumerate() {
-        *yi = (m.ptr[i]..m.ptr[i + 1])
-            .map(|k| m.val[k] * x[m.idx[k]])
-            .sum();
-    }
+    for_each_row(y, |i, yi| *yi = row_dot(m, i, x));
 }
 
 /// `y += m x`.
 fn add_product(m: &Csr, x: &[f64], y: &mut [f64]) {
-    for (i, yi) in y.iter_mut().enumerate() {
-        *yi += (m.ptr[i]..m.ptr[i + 1])
-            .map(|k| m.val[k] * x[m.idx[k]])
-            .sum::<f64>();
+    for_each_row(y, |i, yi| *yi += row_dot(m, i, x));
+}
+
+/// Row `i` of `m` times `x`.
+#[inline]
+fn row_dot(m: &Csr, i: usize, x: &[f64]) -> f64 {
+    (m.ptr[i]..m.ptr[i + 1])
+        .map(|k| m.val[k] * x[m.idx[k]])
+        .sum()
+}
+
+/// `f(i, &mut y_i)` for every row `i`, in parallel chunks of [`ROWS_PER_TASK`] rows where
+/// there are enough: for the cycle's steps whose rows are independent (residuals, products),
+/// so the result is the same bit for bit on any number of threads. (The Gauss–Seidel sweeps
+/// are sequential by nature and stay on one thread.)
+fn for_each_row(y: &mut [f64], f: impl Fn(usize, &mut f64) + Sync) {
+    if y.len() >= 2 * ROWS_PER_TASK {
+        y.par_chunks_mut(ROWS_PER_TASK)
+            .enumerate()
+            .for_each(|(c, ys)| {
+                for (l, yi) in ys.iter_mut().enumerate() {
+                    f(c * ROWS_PER_TASK + l, yi);
+                }
+            });
+    } else {
+        for (i, yi) in y.iter_mut().enumerate() {
+            f(i, yi);
+        }
     }
 }
 

@@ -27,6 +27,38 @@ pub struct SymmetricCsr<'a> {
 /// thread.
 const ROWS_PER_TASK: usize = 4096;
 
+/// The CG update `x += α p`, `r −= α q`; returns `|r|²`. In parallel chunks of
+/// [`ROWS_PER_TASK`] rows for large systems, the chunks' sums added in chunk order (the
+/// result does not depend on the thread count).
+fn update_solution(x: &mut [f64], r: &mut [f64], p: &[f64], q: &[f64], alpha: f64) -> f64 {
+    let chunk = |x: &mut [f64], r: &mut [f64], p: &[f64], q: &[f64]| {
+        let mut r2 = 0.0;
+        for (((xi, ri), pi), qi) in x.iter_mut().zip(r).zip(p).zip(q) {
+            *xi += alpha * pi;
+            *ri -= alpha * qi;
+            r2 += *ri * *ri;
+        }
+        r2
+    };
+    if x.len() < 2 * ROWS_PER_TASK {
+        return chunk(x, r, p, q);
+    }
+    x.par_chunks_mut(ROWS_PER_TASK)
+        .zip(r.par_chunks_mut(ROWS_PER_TASK))
+        .zip(p.par_chunks(ROWS_PER_TASK).zip(q.par_chunks(ROWS_PER_TASK)))
+        .map(|((x, r), (p, q))| chunk(x, r, p, q))
+        .collect::<Vec<f64>>()
+        .iter()
+        .sum()
+}
+
+/// The CG direction update `p = z + β p`.
+fn update_direction(p: &mut [f64], z: &[f64], beta: f64) {
+    for (pi, zi) in p.iter_mut().zip(z) {
+        *pi = zi + beta * *pi;
+    }
+}
+
 impl SymmetricCsr<'_> {
     /// Number of rows.
     pub fn n(&self) -> usize {
@@ -276,20 +308,21 @@ impl Pcg {
                 ));
             }
             let alpha = rz / pq;
-            let mut r2 = 0.0;
-            for (((xi, ri), pi), qi) in x.iter_mut().zip(&mut self.r).zip(&self.p).zip(&self.q) {
-                *xi += alpha * pi;
-                *ri -= alpha * qi;
-                r2 += *ri * *ri;
-            }
+            let r2 = update_solution(x, &mut self.r, &self.p, &self.q, alpha);
             if r2.sqrt() <= goal {
                 return Ok(iteration);
             }
             let rz_new = self.precondition(a);
             let beta = rz_new / rz;
             rz = rz_new;
-            for (pi, zi) in self.p.iter_mut().zip(&self.z) {
-                *pi = zi + beta * *pi;
+            let z = &self.z;
+            if n >= 2 * ROWS_PER_TASK {
+                self.p
+                    .par_chunks_mut(ROWS_PER_TASK)
+                    .zip(z.par_chunks(ROWS_PER_TASK))
+                    .for_each(|(p, z)| update_direction(p, z, beta));
+            } else {
+                update_direction(&mut self.p, z, beta);
             }
         }
         Ok(max_iterations)
