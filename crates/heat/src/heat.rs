@@ -290,16 +290,17 @@ impl<K: Kernel<D>, const D: usize> Heat<K, D> {
                     continue;
                 }
                 let list = &self.lists[a * n + b];
-                for i in 0..target.len() {
+                let (kernel, periodicity) = (&self.kernel, &self.periodicity);
+                // In parallel over the targets; rayon keeps their order.
+                weights.par_extend((0..target.len()).into_par_iter().flat_map_iter(|i| {
                     let xi = &target.position[i];
-                    weights.extend(list.neighbours(i).iter().map(|&j| {
-                        let r = self
-                            .periodicity
+                    list.neighbours(i).iter().map(move |&j| {
+                        let r = periodicity
                             .displacement(xi, &source.position[j as usize])
                             .norm();
-                        pair_weight(&self.kernel, r, eps2)
-                    }));
-                }
+                        pair_weight(kernel, r, eps2)
+                    })
+                }));
             }
         }
         self.state.resize_with(n, SetState::default);
