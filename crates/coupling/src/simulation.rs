@@ -5,7 +5,7 @@ use crate::{Error, Module, Result};
 use floe_elastic::{Motion, Structure};
 use floe_heat::{Heat, ThermalMaterial, ThermalSet};
 use floe_isph::{Boundary, Fluid, Isph};
-use floe_kernel::{CellGrid, Kernel, NeighbourList, ParticleSet, Periodicity, Vector};
+use floe_kernel::{CellGrid, Kernel, NeighbourList, ParticleSet, Periodicity, Permutation, Vector};
 
 mod contact;
 mod fixed_point;
@@ -15,6 +15,10 @@ mod state;
 
 pub use contact::{CONTACT_OMEGA_DT, wall_contact_force};
 use fixed_point::FixedPoint;
+
+/// Default steps between sorts of the fluid particles
+/// ([`SimulationBuilder::sort_fluid_every`]).
+pub const DEFAULT_SORT_INTERVAL: u64 = 10;
 pub use fixed_point::{InterfaceUpdate, InterfaceVelocity, Unconverged};
 pub use interface::{
     InterfacePressure, SCALE_BOUNDS, interface_pressure_force, interface_viscous_force,
@@ -394,6 +398,7 @@ pub struct SimulationBuilder<K: Kernel<D>, const D: usize> {
     relaxation: f64,
     coupling: CouplingIterations,
     interface_pressure: InterfacePressure,
+    sort_interval: u64,
 }
 
 impl<K: Kernel<D>, const D: usize> SimulationBuilder<K, D> {
@@ -411,7 +416,18 @@ impl<K: Kernel<D>, const D: usize> SimulationBuilder<K, D> {
             relaxation: 1.0,
             coupling: CouplingIterations::default(),
             interface_pressure: InterfacePressure::default(),
+            sort_interval: DEFAULT_SORT_INTERVAL,
         }
+    }
+
+    /// Sorts the fluid particles along the cells of the neighbour grid every `steps` steps,
+    /// before the step (0: never); default [`DEFAULT_SORT_INTERVAL`]. Particles that are
+    /// neighbours in space are then close in memory, which every pair loop of the step
+    /// reads faster. The fluid's particle indices change at each sort: follow a particle
+    /// through [`Simulation::fluid_order`], not by its index.
+    pub fn sort_fluid_every(mut self, steps: u64) -> Self {
+        self.sort_interval = steps;
+        self
     }
 
     /// How the interface pressure force is summed ([`InterfacePressure`]); default
@@ -770,6 +786,8 @@ impl<K: Kernel<D>, const D: usize> SimulationBuilder<K, D> {
             last_good: Snapshot::default(),
             halted: None,
             modules,
+            sort_interval: self.sort_interval,
+            order: Permutation::identity(0),
         })
     }
 }
@@ -836,6 +854,9 @@ pub struct Simulation<K: Kernel<D>, const D: usize> {
     last_good: Snapshot<D>,
     halted: Option<(u64, f64)>,
     modules: Modules,
+    /// Steps between sorts of the fluid (0: never) and the permutation's buffer.
+    sort_interval: u64,
+    order: Permutation,
 }
 
 impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
@@ -1006,6 +1027,53 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
         self.step_dt(dt, limit)
     }
 
+    /// Sorts the fluid particles along the cells of the fluid grid (a stable counting sort
+    /// by cell, so a sort of sorted particles changes nothing), with every per-particle
+    /// field the simulation keeps for the fluid.
+    fn sort_fluid(&mut self) -> Result<()> {
+        let (step, time) = (self.steps, self.time);
+        let interface = |source| Error::Interface {
+            step,
+            time,
+            module: Module::Interface,
+            source,
+        };
+        self.fluid_grid
+            .build(&self.fluid.particles.position)
+            .map_err(interface)?;
+        self.fluid_grid.cell_order_into(&mut self.order);
+        let order = &mut self.order;
+        let n = order.len();
+        if order
+            .as_slice()
+            .iter()
+            .enumerate()
+            .all(|(k, &o)| k == o as usize)
+        {
+            return Ok(());
+        }
+        self.fluid.reorder(order).map_err(|source| Error::Fluid {
+            step,
+            time,
+            module: Module::Fluid,
+            source,
+        })?;
+        if self.fluid_force.len() == n {
+            order.apply(&mut self.fluid_force).map_err(interface)?;
+        }
+        if let Some(th) = &mut self.thermal {
+            order
+                .apply(&mut th.fluid_enthalpy)
+                .map_err(|source| Error::Heat {
+                    step,
+                    time,
+                    module: Module::Heat,
+                    source: source.into(),
+                })?;
+        }
+        Ok(())
+    }
+
     fn next_dt(&self) -> (f64, DtLimit) {
         let dt = self.isph.stable_dt(&self.fluid);
         if self.max_dt < dt {
@@ -1033,6 +1101,9 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
     fn step_dt(&mut self, dt: f64, limit: DtLimit) -> Result<StepReport<D>> {
         if let Some((step, time)) = self.halted {
             return Err(Error::Halted { step, time });
+        }
+        if self.sort_interval > 0 && self.steps % self.sort_interval == 0 {
+            self.sort_fluid()?;
         }
         self.save_snapshot();
         let (step, time) = (self.steps, self.time);

@@ -3,7 +3,9 @@
 use crate::ppe::{DIRICHLET, PpeSystem};
 use crate::{Divergence, Error, FluidParams, PressureGradient, PressureSolver, Result};
 use floe_kernel::operators::{self, Pairs};
-use floe_kernel::{CellGrid, Kernel, Matrix, NeighbourList, ParticleSet, Periodicity, Vector};
+use floe_kernel::{
+    CellGrid, Kernel, Matrix, NeighbourList, ParticleSet, Periodicity, Permutation, Vector,
+};
 use rayon::prelude::*;
 use std::time::Instant;
 
@@ -31,6 +33,21 @@ impl<const D: usize> Fluid<D> {
             pressure: vec![0.0; n],
             free_surface: vec![false; n],
         })
+    }
+
+    /// Reorders the particles, their pressures and free-surface flags by `order` (new
+    /// particle `k` is old particle `order[k]`), e.g. along the cells of a [`CellGrid`] for
+    /// memory locality ([`CellGrid::cell_order_into`]). [`Isph`] keeps no per-particle state
+    /// between steps that depends on the order, so the reordered fluid steps on as before (to
+    /// round-off: the pair sums run in another order).
+    ///
+    /// # Errors
+    /// [`Error::Kernel`] if `order` does not have one entry per particle.
+    pub fn reorder(&mut self, order: &mut Permutation) -> Result<()> {
+        self.particles.reorder(order)?;
+        order.apply(&mut self.pressure)?;
+        order.apply(&mut self.free_surface)?;
+        Ok(())
     }
 }
 

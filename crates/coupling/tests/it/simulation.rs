@@ -4,13 +4,21 @@
 use floe_coupling::{Error, Module, Observer, Simulation, SimulationBuilder, StepReport};
 use floe_elastic::{Constraint, RigidBody};
 use floe_isph::{ConjugateGradient, Fluid, FluidParams, Isph};
-use floe_kernel::{CubicSpline, ParticleSet, Periodicity, Vector, lattice};
+use floe_kernel::{CubicSpline, ParticleSet, Periodicity, Permutation, Vector, lattice};
 
 const DX: f64 = 0.02;
 type V2 = Vector<2>;
 
 /// A 0.2 m × 0.2 m tank of still water (three wall layers) with a small box floating in it.
 fn scene(params: FluidParams<2>) -> SimulationBuilder<CubicSpline<2>, 2> {
+    scene_with(params, |_| ())
+}
+
+/// [`scene`] with its fluid changed by `edit` before the builder takes it.
+fn scene_with(
+    params: FluidParams<2>,
+    edit: impl FnOnce(&mut Fluid<2>),
+) -> SimulationBuilder<CubicSpline<2>, 2> {
     let (w, d) = (0.2, 0.2);
     let in_box = |p: &V2| (p[0] - 0.1).abs() < 0.04 && p[1] > 0.16;
     let water = lattice::fill_region(V2::zeros(), V2::new(w, d), DX, |p| !in_box(p)).unwrap();
@@ -29,7 +37,8 @@ fn scene(params: FluidParams<2>) -> SimulationBuilder<CubicSpline<2>, 2> {
         Box::new(ConjugateGradient::default()),
     )
     .unwrap();
-    let fluid = Fluid::new(ParticleSet::from_lattice(water, DX, 1000.0).unwrap()).unwrap();
+    let mut fluid = Fluid::new(ParticleSet::from_lattice(water, DX, 1000.0).unwrap()).unwrap();
+    edit(&mut fluid);
     SimulationBuilder::new(isph, fluid)
         .wall(ParticleSet::from_lattice(walls, DX, 1000.0).unwrap())
         .structure(Box::new(body))
@@ -179,4 +188,84 @@ fn pair_forces_on_the_fluid_carry_its_weight_at_rest() {
         walls[1], from_box[1]
     );
     assert!(residual.abs() <= 0.02, "residual {residual}");
+}
+
+/// The scene of [`scene`] with heat on (the box adiabatic), the water's temperature rising
+/// from 10 °C at the left wall to 30 °C at the right, its particles stored in reverse
+/// lattice order (far from the cell order), and the fluid sorted every `sort` steps.
+fn heated_scene(sort: u64) -> Simulation<CubicSpline<2>, 2> {
+    use floe_heat::{Heat, HeatParams, SinglePhase, ThermalMaterial};
+    let water = SinglePhase::water();
+    let mut enthalpy = Vec::new();
+    // The pressure solved to 1e-13 (default 1e-8): the two runs then differ by round-off,
+    // not by where each CG happened to stop.
+    let params = FluidParams {
+        tolerance: 1e-13,
+        ..FluidParams::water()
+    };
+    let b = scene_with(params, |fluid| {
+        let n = fluid.particles.len();
+        let mut reverse = Permutation::new((0..n as u32).rev().collect()).unwrap();
+        fluid.reorder(&mut reverse).unwrap();
+        enthalpy.extend(
+            fluid
+                .particles
+                .position
+                .iter()
+                .map(|x| water.enthalpy(10.0 + 100.0 * x[0], 1.0)),
+        );
+    });
+    let kernel = CubicSpline::<2>::new(1.3 * DX).unwrap();
+    let heat = Heat::new(kernel, HeatParams::default(), Periodicity::none()).unwrap();
+    b.heat(heat, Box::new(water), enthalpy)
+        .sort_fluid_every(sort)
+        .build()
+        .unwrap()
+}
+
+/// Sorting the fluid along the cells every step changes the order of the pair sums only:
+/// after 10 steps every particle of the sorted run has its twin in the unsorted one (the
+/// nearest, found by brute force) with the same position, velocity, pressure and enthalpy
+/// to round-off, and the box is where it is in the unsorted run. A field left out of the
+/// sort would put one particle's enthalpy or pressure on another (differences of kelvins
+/// and pascals, not 1e-9).
+#[test]
+fn sorting_the_fluid_moves_every_field_with_its_particle() {
+    let (mut sorted, mut unsorted) = (heated_scene(1), heated_scene(0));
+    for _ in 0..10 {
+        sorted.step_with(1e-3).unwrap();
+        unsorted.step_with(1e-3).unwrap();
+    }
+    let (a, b) = (sorted.fluid(), unsorted.fluid());
+    let (ea, eb) = (
+        sorted.fluid_enthalpy().unwrap(),
+        unsorted.fluid_enthalpy().unwrap(),
+    );
+    assert_eq!(a.particles.len(), b.particles.len());
+    let moved = (0..a.particles.len())
+        .filter(|&i| a.particles.position[i] != b.particles.position[i])
+        .count();
+    // The sort did reorder: most particles sit at other indices than in the unsorted run.
+    assert!(moved > a.particles.len() / 2, "{moved}");
+    let p_scale = 1000.0 * 9.81 * 0.2;
+    for (i, x) in a.particles.position.iter().enumerate() {
+        let j = (0..b.particles.len())
+            .min_by(|&j, &k| {
+                let dj = (b.particles.position[j] - x).norm();
+                let dk = (b.particles.position[k] - x).norm();
+                dj.total_cmp(&dk)
+            })
+            .unwrap();
+        assert!((b.particles.position[j] - x).norm() < 1e-12, "particle {i}");
+        let du = (b.particles.velocity[j] - a.particles.velocity[i]).norm();
+        assert!(du < 1e-10, "particle {i}: |Δu| = {du:e} m/s");
+        let dp = (b.pressure[j] - a.pressure[i]).abs();
+        assert!(dp < 1e-9 * p_scale, "particle {i}: |ΔP| = {dp:e} Pa");
+        let de = (eb[j] - ea[i]).abs();
+        assert!(de < 1e-9 * eb[j].abs(), "particle {i}: |Δe| = {de:e} J/kg");
+    }
+    let (sa, sb) = (sorted.structure(0).unwrap(), unsorted.structure(0).unwrap());
+    for (xa, xb) in sa.positions().iter().zip(sb.positions()) {
+        assert!((xa - xb).norm() < 1e-12);
+    }
 }
