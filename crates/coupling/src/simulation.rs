@@ -15,10 +15,6 @@ mod state;
 
 pub use contact::{CONTACT_OMEGA_DT, wall_contact_force};
 use fixed_point::FixedPoint;
-
-/// Default steps between sorts of the fluid particles
-/// ([`SimulationBuilder::sort_fluid_every`]).
-pub const DEFAULT_SORT_INTERVAL: u64 = 10;
 pub use fixed_point::{InterfaceUpdate, InterfaceVelocity, Unconverged};
 pub use interface::{
     InterfacePressure, SCALE_BOUNDS, interface_pressure_force, interface_viscous_force,
@@ -26,6 +22,10 @@ pub use interface::{
 };
 pub use mooring::Mooring;
 pub use state::{HeatState, SimulationState, SolidState, WallState};
+
+/// Default steps between sorts of the fluid particles
+/// ([`SimulationBuilder::sort_fluid_every`]).
+pub const DEFAULT_SORT_INTERVAL: u64 = 10;
 
 /// Read access to the whole state after each step: probes, output, checkpoints (the
 /// scenario crate's). Called by [`Simulation::run`] once per successful step, in order.
@@ -423,8 +423,9 @@ impl<K: Kernel<D>, const D: usize> SimulationBuilder<K, D> {
     /// Sorts the fluid particles along the cells of the neighbour grid every `steps` steps,
     /// before the step (0: never); default [`DEFAULT_SORT_INTERVAL`]. Particles that are
     /// neighbours in space are then close in memory, which every pair loop of the step
-    /// reads faster. The fluid's particle indices change at each sort: follow a particle
-    /// through [`Simulation::fluid_order`], not by its index.
+    /// reads faster. The fluid's particle indices change at each sort; its fields
+    /// (positions, velocities, pressures, free-surface flags, enthalpies, interface forces)
+    /// move with their particles.
     pub fn sort_fluid_every(mut self, steps: u64) -> Self {
         self.sort_interval = steps;
         self
