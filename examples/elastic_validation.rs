@@ -436,8 +436,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
          The linear gradient `g_ab = V⁰_b L_a ∇⁰_a W_ab` is exact for linear fields only; at the \
          plate's surfaces, where the support is one-sided, it misreads the strain of bending. \
          `GradientOrder::Quadratic` (the linear part of a quadratic MLS fit) is exact for \
-         quadratic fields, surfaces included; its sub-step is shorter by the ratio of the \
-         largest `Σ_b |g_ab|` (the sub-step column). Without hourglass control (α = 0) the \
+         quadratic fields, surfaces included; its weights are larger at surfaces, and with \
+         them the body's highest frequency: its critical sub-step is shorter (the sub-step \
+         column). Without hourglass control (α = 0) the \
          two gradients compare as they are; the clamp face (`ClampModel::Face`: the particles \
          in front of the clamp fit over fixed samples on its face instead of the clamped \
          particles) needs the quadratic gradient's hourglass control, which penalises the \
@@ -566,7 +567,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     )?;
     writeln!(
         md,
-        "Solid: `C h / c_s` with C = 0.3, h = 1.3 Δx. Fluid: floe-isph's limits with its defaults, CFL `0.2 h / U` at U = 1 m/s and body force `0.25 √(h/g)`.\n"
+        "Solid: 0.9 of the body's critical step (`ElasticBody::critical_step`, the damped kick–drift–kick bound at the largest eigenvalue of `M⁻¹K`; it was `0.3 h / c_s` until session 31), h = 1.3 Δx. Fluid: floe-isph's limits with its defaults, CFL `0.2 h / U` at U = 1 m/s and body force `0.25 √(h/g)`.\n"
     )?;
     writeln!(
         md,

@@ -887,7 +887,8 @@ impl ClampedPlate {
         };
         let mut body = ElasticBody::from_lattice(points, dx, model, kernel, params)
             .map_err(structure_error(0))?;
-        body.clamp(|x| x[0] < 0.0 || x[0] > l);
+        body.clamp(|x| x[0] < 0.0 || x[0] > l)
+            .map_err(structure_error(0))?;
         let reference = body.reference_positions().to_vec();
         let mid = (0..reference.len())
             .filter(|&i| (reference[i][0] - 0.5 * l).abs() <= 0.5 * dx + 1e-12)
@@ -1478,7 +1479,7 @@ pub fn elastic_gate_with<'a>(
     };
     let mut body = ElasticBody::from_lattice(gate, dx, model, tank.kernel, params)
         .map_err(structure_error(0))?;
-    body.clamp(|x| x[1] > gate_l);
+    body.clamp(|x| x[1] > gate_l).map_err(structure_error(0))?;
     let reference = body.reference_positions().to_vec();
     let lowest = reference.iter().map(|x| x[1]).fold(f64::INFINITY, f64::min);
     let tip: Vec<usize> = (0..reference.len())

@@ -70,7 +70,7 @@ pub fn clamped_plate<M: ConstitutiveModel<2>>(
     )?;
     let kernel = CubicSpline::<2>::new(H_OVER_DX * dx)?;
     let mut body = ElasticBody::from_lattice(points, dx, model, kernel, params)?;
-    body.clamp(|x| x[0] < 0.0);
+    body.clamp(|x| x[0] < 0.0)?;
     Ok((body, dx))
 }
 

@@ -45,9 +45,15 @@
 //! (zero in bending; still the exact gradient of its energy). With it a clamp can be its face
 //! ([`ClampModel::Face`]) instead of its particles.
 //!
-//! Time integration: kick–drift–kick (velocity Verlet, symplectic) sub-steps of at most
-//! `C h / c_s`, `c_s = √((λ + 2μ)/ρ⁰)` (for the quadratic gradient times the ratio of the
-//! largest `Σ_b |g_ab|` of the linear gradient to its own).
+//! Time integration: kick–drift–kick (velocity Verlet, symplectic) sub-steps of at most a
+//! fraction `s` of the scheme's critical step for the body linearised about its reference
+//! configuration ([`ElasticBody::critical_step`]): with `ω²` the largest eigenvalue of
+//! `M⁻¹K` (Lanczos on finite differences of the forces, over the free particles) and the
+//! damping of that mode bounded by the Kelvin–Voigt and background terms,
+//! `2ζω = τ ω² + γ`, the sub-step is stable for `ω Δt ≤ 2(√(1 + ζ²) − ζ)`. The estimate
+//! follows the gradient, the hourglass stiffness, the supports and any removal; for the free
+//! ice plate (α = 5, β = 0.5) it is `Δt_c = 0.49 h / c_s`, where the measured threshold is
+//! `0.65 h / c_s` (`docs/validation/elastic.md`).
 
 use crate::gradient::{
     Basis, BodyInput, GradientOrder, MAX_BASIS, QuadraticFit, QuadraticTerms, StressOutput,
@@ -70,8 +76,9 @@ const PARALLEL_MIN: usize = 512;
 pub struct ElasticParams<const D: usize> {
     /// Gravity `g` (m/s²).
     pub gravity: Vector<D>,
-    /// Courant number `C` of the sub-step `C h / c_s`.
-    pub courant: f64,
+    /// The sub-step as a fraction `s` of the estimated critical step
+    /// ([`ElasticBody::critical_step`]).
+    pub step_fraction: f64,
     /// Hourglass-control coefficient `α` (Ganzenmüller 2015); 0 turns it off. With the
     /// quadratic gradient it weighs the residual of the quadratic prediction.
     pub hourglass: f64,
@@ -95,7 +102,8 @@ pub struct ElasticParams<const D: usize> {
 impl<const D: usize> ElasticParams<D> {
     /// The defaults, measured in the validation study (`docs/validation/elastic.md`), with
     /// gravity `(0, …, −9.81)`:
-    /// - `C = 0.3`: the plate (6 across, β = 0.5) is stable at C = 0.5 and inverts at 0.6;
+    /// - `s = 0.9` of the critical step, itself conservative where the Kelvin–Voigt damping
+    ///   is on (it charges the fastest mode with the damping of a purely elastic one);
     /// - `α = 5`: the hourglass penalty adds a stiffness that vanishes under refinement (as
     ///   `(h/H)²` for a plate of thickness `H`). Without it the coarse plate is too soft
     ///   (period +15.9% at 6 particles across, +6.7% at 10); α = 10 makes it too stiff
@@ -126,10 +134,10 @@ impl<const D: usize> ElasticParams<D> {
             }
         };
         check(
-            "courant",
-            self.courant,
-            self.courant > 0.0 && self.courant <= 1.0,
-            "the Courant number must lie in (0, 1]",
+            "step_fraction",
+            self.step_fraction,
+            self.step_fraction > 0.0 && self.step_fraction <= 1.0,
+            "the fraction of the critical step must lie in (0, 1]",
         )?;
         check(
             "hourglass",
@@ -181,7 +189,7 @@ impl<const D: usize> Default for ElasticParams<D> {
     fn default() -> Self {
         Self {
             gravity: Vector::<D>::zeros(),
-            courant: 0.3,
+            step_fraction: 0.9,
             hourglass: 5.0,
             kelvin_voigt: 0.5,
             background_damping: 0.0,
@@ -280,9 +288,8 @@ pub struct ElasticBody<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> {
     face_xc: Vec<[Vector<D>; MAX_BASIS]>,
     /// The quadratic gradient's coefficients and force terms (empty for the linear gradient).
     quadratic: QuadraticTerms<D>,
-    /// The sub-step's factor on `C h / c_s`: the largest `Σ_b |g_ab|` of the linear gradient
-    /// over that of the gradient in use (1 for the linear gradient).
-    step_scale: f64,
+    /// The critical sub-step ([`ElasticBody::critical_step`]).
+    critical_step: f64,
 
     time: f64,
     substeps: u64,
@@ -391,7 +398,7 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
             stress: vec![Matrix::zeros(); n],
             pair_stress: vec![Matrix::zeros(); n],
             hourglass_energy: vec![0.0; n],
-            step_scale: 1.0,
+            critical_step: f64::INFINITY,
             quadratic: QuadraticTerms::default(),
             passive: vec![false; n],
             face_c: vec![[0.0; MAX_BASIS]; n],
@@ -407,6 +414,7 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
         let all: Vec<usize> = (0..n).collect();
         body.compute_corrections(&all);
         body.pair_gradients();
+        body.estimate_critical_step()?;
         Ok(body)
     }
 
@@ -434,7 +442,10 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
 
     /// Clamps every particle whose reference position satisfies `inside`; returns how many.
     /// A clamped particle is put back at its reference position at rest.
-    pub fn clamp(&mut self, inside: impl Fn(&Vector<D>) -> bool) -> usize {
+    ///
+    /// # Errors
+    /// As [`critical_step`](Self::critical_step)'s estimate, which the supports change.
+    pub fn clamp(&mut self, inside: impl Fn(&Vector<D>) -> bool) -> Result<usize> {
         let mut n = 0;
         for i in 0..self.len() {
             if inside(&self.reference[i]) {
@@ -444,17 +455,20 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
                 n += 1;
             }
         }
-        self.supports_changed();
-        n
+        self.supports_changed()?;
+        Ok(n)
     }
 
     /// Drives every particle whose reference position satisfies `inside` along `motion`
     /// (placed at once at its position and velocity at the current time); returns how many.
+    ///
+    /// # Errors
+    /// As [`clamp`](Self::clamp).
     pub fn drive(
         &mut self,
         inside: impl Fn(&Vector<D>) -> bool,
         motion: Box<dyn Motion<D>>,
-    ) -> usize {
+    ) -> Result<usize> {
         let k = self.motions.len();
         let mut n = 0;
         for i in 0..self.len() {
@@ -466,16 +480,17 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
             }
         }
         self.motions.push(motion);
-        self.supports_changed();
-        n
+        self.supports_changed()?;
+        Ok(n)
     }
 
-    /// After a change of supports: the clamp face moves with them.
-    fn supports_changed(&mut self) {
+    /// After a change of supports: the clamp face moves with them, and the critical step.
+    fn supports_changed(&mut self) -> Result<()> {
         if self.params.clamp == ClampModel::Face {
             self.pair_gradients();
         }
         self.forces_valid = false;
+        self.estimate_critical_step()
     }
 
     /// Velocities, for setting an initial condition (only free particles should be changed).
@@ -509,7 +524,7 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
             self.pair_gradients();
         }
         self.forces_valid = false;
-        Ok(())
+        self.estimate_critical_step()
     }
 
     /// The kernel.
@@ -577,6 +592,80 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
     /// Sub-steps taken so far.
     pub fn substeps(&self) -> u64 {
         self.substeps
+    }
+
+    /// The critical sub-step `Δt_c = 2(√(1 + ζ²) − ζ)/ω` of the body linearised about its
+    /// reference configuration (module [`critical`](crate::critical)): `ω²` the largest
+    /// eigenvalue of `M⁻¹K` over the free particles (hourglass stiffness included), its
+    /// damping bounded by `2ζω = τ ω² + γ` (`τ = β h / c_s`, γ the background damping; the
+    /// Kelvin–Voigt stress damps only the elastic part, so this over-charges a mode that is
+    /// partly hourglass and the bound is conservative). Infinite without free particles.
+    /// Estimated when the body is made and again whenever its supports, parameters or
+    /// particles change.
+    pub fn critical_step(&self) -> f64 {
+        self.critical_step
+    }
+
+    /// Estimates [`critical_step`](Self::critical_step): Lanczos on
+    /// `M⁻¹K u = −(a(X + εu) − a(X))/ε` at rest with no external force, `ε` a millionth of
+    /// `h` at the largest displacement, from a fixed pseudo-random start on the free
+    /// particles; the moving state is put back afterwards.
+    fn estimate_critical_step(&mut self) -> Result<()> {
+        let saved = (
+            std::mem::take(&mut self.position),
+            std::mem::take(&mut self.velocity),
+            std::mem::take(&mut self.external),
+        );
+        let n = self.len();
+        self.position = self.reference.clone();
+        self.velocity = vec![Vector::zeros(); n];
+        self.external = vec![Vector::zeros(); n];
+        let free: Vec<bool> = self.support.iter().map(|s| *s == Support::Free).collect();
+        let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
+        let start: Vec<Vector<D>> = free
+            .iter()
+            .map(|&f| {
+                Vector::<D>::from_fn(|_, _| {
+                    seed = seed
+                        .wrapping_mul(6_364_136_223_846_793_005)
+                        .wrapping_add(1_442_695_040_888_963_407);
+                    if f {
+                        (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+                    } else {
+                        0.0
+                    }
+                })
+            })
+            .collect();
+        let h = self.kernel.h();
+        let result = self.forces().and_then(|()| {
+            let rest = self.acceleration.clone();
+            let mass = self.mass.clone();
+            crate::critical::largest_eigenvalue(&mass, start, |u, out| {
+                let largest = u.iter().map(|u| u.norm()).fold(0.0, f64::max);
+                let eps = 1e-6 * h / largest;
+                for ((x, x0), u) in self.position.iter_mut().zip(&self.reference).zip(u) {
+                    *x = x0 + u * eps;
+                }
+                self.forces()?;
+                out.clear();
+                out.extend(
+                    self.acceleration
+                        .iter()
+                        .zip(&rest)
+                        .zip(&free)
+                        .map(|((a, a0), &f)| if f { (a0 - a) / eps } else { Vector::zeros() }),
+                );
+                Ok(())
+            })
+        });
+        (self.position, self.velocity, self.external) = saved;
+        self.forces_valid = false;
+        let omega2 = result?;
+        let tau = self.params.kelvin_voigt * h / self.sound_speed;
+        self.critical_step =
+            crate::critical::damped_limit(omega2, tau, self.params.background_damping);
+        Ok(())
     }
 
     /// Evaluates `F`, the stresses and the accelerations at the current positions and
@@ -715,11 +804,9 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
             c
         };
         self.quadratic.clear_pairs();
-        let (mut largest_linear, mut largest) = (0.0_f64, 0.0_f64);
         for a in 0..n {
             let mut moment = Matrix::<D>::zeros();
             let (mut gradient_sum, mut weighted_offset) = (Vector::<D>::zeros(), Vector::zeros());
-            let (mut sum_linear, mut sum) = (0.0, 0.0);
             for k in self.offsets[a]..self.offsets[a + 1] {
                 let b = self.neighbours[k] as usize;
                 let r_ab = self.reference[a] - self.reference[b];
@@ -743,8 +830,6 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
                     self.g_ba[k] = Vector::<D>::from_fn(|i, _| c_ba[i] / h);
                     self.quadratic.push_pair(c_ab, c_ba);
                 }
-                sum_linear += linear.norm();
-                sum += self.g_ab[k].norm();
                 self.pair_x[k] = -r_ab;
                 moment += r_ab * r_ab.transpose() * self.hourglass_weight[k];
                 gradient_sum += self.g_ab[k];
@@ -759,24 +844,16 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
                         *fc += c;
                         *fxc += x_f * c;
                     }
-                    sum += (0..D).map(|i| c[i] * c[i]).sum::<f64>().sqrt() / h;
                 }
             }
             self.hourglass_moment[a] = moment;
             self.gradient_sum[a] = gradient_sum;
             self.weighted_offset[a] = weighted_offset;
-            largest_linear = largest_linear.max(sum_linear);
-            largest = largest.max(sum);
         }
         if quadratic {
             self.quadratic
                 .finish(&self.offsets, &self.neighbours, &self.face_c);
         }
-        self.step_scale = if largest > largest_linear {
-            largest_linear / largest
-        } else {
-            1.0
-        };
     }
 
     /// The clamp's face as fit samples `(X_f, V⁰_f)` of each particle within the kernel's
@@ -1189,9 +1266,9 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> Structure<D> for Ela
         true
     }
 
-    /// `C h / c_s`, times the quadratic gradient's step scale (see [`GradientOrder`]).
+    /// `s Δt_c` ([`ElasticParams::step_fraction`], [`ElasticBody::critical_step`]).
     fn stable_dt(&self) -> f64 {
-        self.params.courant * self.kernel.h() / self.sound_speed * self.step_scale
+        self.params.step_fraction * self.critical_step
     }
 
     fn time(&self) -> f64 {
@@ -1350,7 +1427,7 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> Structure<D> for Ela
         self.compute_corrections(&affected);
         self.pair_gradients();
         self.forces_valid = false;
-        Ok(())
+        self.estimate_critical_step()
     }
 }
 
@@ -1377,5 +1454,95 @@ fn add_to<const D: usize>(a: &mut [f64; D], u: &Vector<D>) {
 fn sub_from<const D: usize>(a: &mut [f64; D], u: &Vector<D>) {
     for (e, v) in a.iter_mut().zip(u.iter()) {
         *e -= v;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Material, SaintVenantKirchhoff};
+    use floe_kernel::{CubicSpline, lattice};
+
+    type Plate = ElasticBody<CubicSpline<2>, SaintVenantKirchhoff, 2>;
+
+    /// A free (or left-clamped) ice plate of 20 × 5 particles, each particle moved by a
+    /// pseudo-random 1e-9 Δx: small enough to stay linear.
+    fn perturbed_plate(params: ElasticParams<2>, clamped: bool) -> Plate {
+        let dx = 0.02;
+        let points = lattice::fill_box([0.0, 0.0].into(), [0.4, 0.1].into(), dx).unwrap();
+        let model = SaintVenantKirchhoff::new(Material::new(1e8, 0.3, 917.0).unwrap()).unwrap();
+        let kernel = CubicSpline::<2>::new(1.3 * dx).unwrap();
+        let mut body = ElasticBody::from_lattice(points, dx, model, kernel, params).unwrap();
+        if clamped {
+            body.clamp(|x| x[0] < 2.0 * dx).unwrap();
+        }
+        let mut seed = 7_u64;
+        for (x, s) in body.position.iter_mut().zip(&body.support) {
+            for c in x.iter_mut() {
+                seed = seed
+                    .wrapping_mul(6_364_136_223_846_793_005)
+                    .wrapping_add(1_442_695_040_888_963_407);
+                if *s == Support::Free {
+                    *c += 1e-9 * dx * ((seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5);
+                }
+            }
+        }
+        body.forces_valid = false;
+        body
+    }
+
+    /// Largest displacement from the reference after `n` sub-steps of `Δt_c · factor`, over
+    /// the largest at the start (infinite once it has grown a thousandfold or failed).
+    fn growth(mut body: Plate, factor: f64, n: usize) -> f64 {
+        let amplitude = |b: &Plate| {
+            b.position
+                .iter()
+                .zip(&b.reference)
+                .map(|(x, x0)| (x - x0).norm())
+                .fold(0.0, f64::max)
+        };
+        let start = amplitude(&body);
+        let h = body.critical_step() * factor;
+        for _ in 0..n {
+            if body.substep(h).is_err() || amplitude(&body) > 1e3 * start {
+                return f64::INFINITY;
+            }
+        }
+        amplitude(&body) / start
+    }
+
+    /// Without damping the estimate is the stability threshold itself (`ω_max Δt = 2`):
+    /// 3% below it the perturbation stays bounded for 3000 sub-steps, 3% above it grows a
+    /// thousandfold — for the linear and the quadratic gradient, free and clamped.
+    #[test]
+    fn the_critical_step_is_the_stability_threshold_without_damping() {
+        for gradient in [GradientOrder::Linear, GradientOrder::Quadratic] {
+            for clamped in [false, true] {
+                let params = ElasticParams {
+                    kelvin_voigt: 0.0,
+                    gradient,
+                    ..ElasticParams::default()
+                };
+                let case = format!("{gradient:?}, clamped {clamped}");
+                let below = growth(perturbed_plate(params, clamped), 0.97, 3000);
+                assert!(below < 10.0, "{case}: grew {below} at 0.97 Δt_c");
+                let above = growth(perturbed_plate(params, clamped), 1.03, 3000);
+                assert!(above.is_infinite(), "{case}: only {above} at 1.03 Δt_c");
+            }
+        }
+    }
+
+    /// With the Kelvin–Voigt damping the estimate is on the safe side: at `Δt_c` the
+    /// perturbation decays.
+    #[test]
+    fn the_damped_critical_step_is_stable() {
+        for gradient in [GradientOrder::Linear, GradientOrder::Quadratic] {
+            let params = ElasticParams {
+                gradient,
+                ..ElasticParams::default()
+            };
+            let ratio = growth(perturbed_plate(params, false), 1.0, 3000);
+            assert!(ratio < 1.0, "{gradient:?}: grew {ratio} at Δt_c");
+        }
     }
 }

@@ -14,8 +14,9 @@
 //!   entries) and the weights `V⁰_b W_ab`; the gradient is the linear part of the fit:
 //!   `g_ab = (M_a⁻¹ m(X_ab))_{1..D} V⁰_b W_ab / h`, `M_a = Σ_b V⁰_b W_ab m(X_ab) m(X_ab)ᵀ`.
 //!   `F` is then exact for any quadratic displacement field, surfaces and corners included.
-//!   Its weights are larger at surfaces, so the body scales its sub-step by the ratio of the
-//!   largest `Σ_b |g_ab|` of the linear scheme to that of this one. Its hourglass control
+//!   Its weights are larger at surfaces, and so is the body's highest frequency: the
+//!   critical sub-step ([`ElasticBody::critical_step`](crate::ElasticBody::critical_step))
+//!   comes out shorter than with the linear gradient. Its hourglass control
 //!   (`QuadraticHourglass`) penalises the residual of the quadratic prediction, which
 //!   bending does not make (the linear control penalises bending: with it this gradient
 //!   came out stiff).

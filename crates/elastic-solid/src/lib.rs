@@ -26,7 +26,7 @@
 //! let kernel = CubicSpline::<2>::new(1.3 * dx).unwrap();
 //! let mut body =
 //!     ElasticBody::from_lattice(points, dx, model, kernel, ElasticParams::with_gravity()).unwrap();
-//! body.clamp(|x| x[0] < 0.0);
+//! body.clamp(|x| x[0] < 0.0).unwrap();
 //! let substeps = body.advance(1e-4).unwrap(); // one fluid step, several solid sub-steps
 //! assert!(substeps > 1);
 //! assert!(body.positions().iter().all(|x| x[1] > -1e-3));
@@ -35,6 +35,7 @@
 #![warn(missing_docs)]
 
 pub mod cases;
+pub mod critical;
 pub mod elastic;
 pub mod error;
 pub mod gradient;

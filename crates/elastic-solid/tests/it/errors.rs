@@ -81,7 +81,7 @@ fn empty_bodies_and_bad_particles_are_rejected() {
         })
     ));
     let bad = ElasticParams::<2> {
-        courant: 2.0,
+        step_fraction: 2.0,
         ..ElasticParams::default()
     };
     assert!(matches!(
@@ -93,7 +93,7 @@ fn empty_bodies_and_bad_particles_are_rejected() {
             bad
         ),
         Err(Error::InvalidParameter {
-            name: "courant",
+            name: "step_fraction",
             ..
         })
     ));

@@ -244,7 +244,7 @@ fn clamped_field_error(clamp: ClampModel) -> f64 {
         ..ElasticParams::default()
     };
     let mut body = block_with::<_, 2>(SaintVenantKirchhoff::new(material()).unwrap(), params);
-    body.clamp(|x| x[0] < 0.03);
+    body.clamp(|x| x[0] < 0.03).unwrap();
     let reference = body.reference_positions().to_vec();
     // u = s (a + b s + c Y), s = X − 0.03 ≥ 0.
     let (a, b, c) = ([0.01, 0.02], [0.3, -0.1], [0.2, 0.4]);

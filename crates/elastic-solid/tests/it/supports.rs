@@ -24,7 +24,7 @@ fn clamped_and_driven_particles_follow_their_conditions() {
     };
     // A block clamped at its left columns under gravity: the clamped particles never move.
     let mut clamped_block = block(ElasticParams::with_gravity());
-    assert_eq!(clamped_block.clamp(|x| x[0] < 2.0 * dx), 10);
+    assert_eq!(clamped_block.clamp(|x| x[0] < 2.0 * dx).unwrap(), 10);
     clamped_block.advance(5e-3).unwrap();
     let mut sagged = false;
     for i in 0..clamped_block.len() {
@@ -44,7 +44,7 @@ fn clamped_and_driven_particles_follow_their_conditions() {
         omega: std::f64::consts::TAU * 10.0,
         phase: 0.0,
     };
-    let driven = body.drive(|x| x[0] < 2.0 * dx, Box::new(motion));
+    let driven = body.drive(|x| x[0] < 2.0 * dx, Box::new(motion)).unwrap();
     assert_eq!(driven, 10);
     let mut worst: f64 = 0.0;
     for _ in 0..25 {
