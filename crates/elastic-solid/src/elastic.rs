@@ -51,9 +51,12 @@
 //! `M⁻¹K` (Lanczos on finite differences of the forces, over the free particles) and the
 //! damping of that mode bounded by the Kelvin–Voigt and background terms,
 //! `2ζω = τ ω² + γ`, the sub-step is stable for `ω Δt ≤ 2(√(1 + ζ²) − ζ)`. The estimate
-//! follows the gradient, the hourglass stiffness, the supports and any removal; for the free
-//! ice plate (α = 5, β = 0.5) it is `Δt_c = 0.49 h / c_s`, where the measured threshold is
-//! `0.65 h / c_s` (`docs/validation/elastic.md`).
+//! follows the gradient, the hourglass stiffness, the supports and any removal. For the
+//! paper's free ice plate (α = 5, β = 0.5, h = 1.3 Δx) it is `Δt_c = 0.45 h / c_s` at
+//! Δx = 8, 4 and 2 cm, where a scan of fixed steps found the threshold between 0.64 and
+//! 0.66 `h / c_s` (the damping bound is conservative); without damping the estimate
+//! (0.81 `h / c_s`) is the threshold itself (the tests: within 3%). The sub-step had been
+//! `0.3 h / c_s`.
 
 use crate::gradient::{
     Basis, BodyInput, GradientOrder, MAX_BASIS, QuadraticFit, QuadraticTerms, StressOutput,

@@ -101,9 +101,10 @@ fn large_deformation_neo_hookean_stays_stable_for_10_periods() {
 ///   error (+9.4% and +5.5%: what is left falls with Δx, the clamp's first-order part and a
 ///   second-order part, `docs/validation/elastic.md`), so it must be below half the linear
 ///   one at both resolutions;
-/// - with its scaled sub-step the scheme stays symplectic and stable: the energy drift
-///   (measured 1.8e-6 and 7.6e-7 over these two periods) must stay below 1e-4; an unstable step
-///   grows it without bound.
+/// - at 0.9 of its own critical sub-step (shorter than the linear gradient's) the scheme
+///   stays symplectic and stable: the energy drift (measured 2.9e-5 and 1.3e-5 over these two
+///   periods; 1.8e-6 and 7.6e-7 at the former, 3.9 times shorter sub-step) must stay below
+///   1e-4; an unstable step grows it without bound.
 #[test]
 fn quadratic_gradient_halves_the_bending_error_and_conserves_energy() {
     for n in [4, 6] {
@@ -145,7 +146,7 @@ fn quadratic_gradient_halves_the_bending_error_and_conserves_energy() {
 /// The clamp face (`ClampModel::Face`) with the quadratic gradient and its hourglass control
 /// (α = 5), 6 across, two periods without damping: the period within the 5% of the default
 /// scheme's test (measured +2.84% over three periods, against +4.74% with the clamped
-/// particles as samples), the energy conserved (drift below 1e-4; measured 8e-7), and no
+/// particles as samples), the energy conserved (drift below 1e-4; measured 1.5e-5, 8e-7 at the former 4.1 times shorter sub-step), and no
 /// particle collapse at the face (closest pair at least 0.9 Δx; without hourglass control
 /// the particles in front of the face fell to 0.58 Δx).
 #[test]
