@@ -612,12 +612,23 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
     /// Estimates [`critical_step`](Self::critical_step): Lanczos on
     /// `M⁻¹K u = −(a(X + εu) − a(X))/ε` at rest with no external force, `ε` a millionth of
     /// `h` at the largest displacement, from a fixed pseudo-random start on the free
-    /// particles; the moving state is put back afterwards.
+    /// particles. The moving state and everything a force evaluation writes (accelerations,
+    /// volumes, `F`, stresses, hourglass energies) are put back afterwards, so that readers
+    /// and the coupling see the body as it was.
     fn estimate_critical_step(&mut self) -> Result<()> {
         let saved = (
             std::mem::take(&mut self.position),
             std::mem::take(&mut self.velocity),
             std::mem::take(&mut self.external),
+            self.forces_valid,
+        );
+        let outputs = (
+            self.acceleration.clone(),
+            self.volume.clone(),
+            self.defgrad.clone(),
+            self.stress.clone(),
+            self.pair_stress.clone(),
+            self.hourglass_energy.clone(),
         );
         let n = self.len();
         self.position = self.reference.clone();
@@ -662,8 +673,20 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
                 Ok(())
             })
         });
-        (self.position, self.velocity, self.external) = saved;
-        self.forces_valid = false;
+        (
+            self.position,
+            self.velocity,
+            self.external,
+            self.forces_valid,
+        ) = saved;
+        (
+            self.acceleration,
+            self.volume,
+            self.defgrad,
+            self.stress,
+            self.pair_stress,
+            self.hourglass_energy,
+        ) = outputs;
         let omega2 = result?;
         let tau = self.params.kelvin_voigt * h / self.sound_speed;
         self.critical_step =
@@ -1533,6 +1556,42 @@ mod tests {
                 assert!(above.is_infinite(), "{case}: only {above} at 1.03 Δt_c");
             }
         }
+    }
+
+    /// Re-estimating (here through `set_params`, which also marks the forces for
+    /// re-evaluation) leaves the body's state and every force output as they were, bit for
+    /// bit, and follows the parameters: without damping the step is longer.
+    #[test]
+    fn estimating_the_critical_step_leaves_the_state_alone() {
+        let params = ElasticParams::with_gravity();
+        let mut body = perturbed_plate(params, true);
+        body.velocity[37] = Vector::<2>::new(0.3, -0.2);
+        body.advance(2e-4).unwrap();
+        let snapshot = |b: &Plate| {
+            (
+                b.position.clone(),
+                b.velocity.clone(),
+                b.volume.clone(),
+                b.acceleration.clone(),
+                b.defgrad.clone(),
+                b.stress.clone(),
+                b.pair_stress.clone(),
+                b.hourglass_energy.clone(),
+            )
+        };
+        let before = snapshot(&body);
+        let damped = body.critical_step();
+        body.set_params(ElasticParams {
+            kelvin_voigt: 0.0,
+            ..params
+        })
+        .unwrap();
+        assert!(snapshot(&body) == before);
+        assert!(
+            body.critical_step() > 1.5 * damped,
+            "{} vs {damped}",
+            body.critical_step()
+        );
     }
 
     /// With the Kelvin–Voigt damping the estimate is on the safe side: at `Δt_c` the
