@@ -21,22 +21,21 @@ pub const MAX_LANCZOS_STEPS: usize = 200;
 /// the iterations.
 pub const RITZ_TOLERANCE: f64 = 1e-4;
 
-/// `2(√(1 + ζ²) − ζ) / ω` with `2ζω = τ ω² + γ`: the largest stable sub-step for the mode
-/// `ω = √omega2` under stiffness-proportional damping `τ` (s) and mass-proportional damping
-/// `γ` (1/s). Infinite for `omega2 = 0`.
+/// `2(√(1 + ζ²) − ζ) / ω` with `2ζω = damping` (1/s): the largest stable sub-step for the
+/// mode `ω = √omega2`. Infinite for `omega2 = 0`.
 ///
 /// ```
 /// use floe_elastic::critical::damped_limit;
-/// assert!((damped_limit(4.0, 0.0, 0.0) - 1.0).abs() < 1e-15); // ω = 2: Δt ≤ 2/ω
+/// assert!((damped_limit(4.0, 0.0) - 1.0).abs() < 1e-15); // ω = 2: Δt ≤ 2/ω
 /// // ζ = 0.75 at ω = 1: 2(1.25 − 0.75) = 1
-/// assert!((damped_limit(1.0, 1.5, 0.0) - 1.0).abs() < 1e-15);
+/// assert!((damped_limit(1.0, 1.5) - 1.0).abs() < 1e-15);
 /// ```
-pub fn damped_limit(omega2: f64, tau: f64, gamma: f64) -> f64 {
+pub fn damped_limit(omega2: f64, damping: f64) -> f64 {
     if omega2 <= 0.0 {
         return f64::INFINITY;
     }
     let omega = omega2.sqrt();
-    let zeta = (tau * omega2 + gamma) / (2.0 * omega);
+    let zeta = damping / (2.0 * omega);
     2.0 * ((1.0 + zeta * zeta).sqrt() - zeta) / omega
 }
 
@@ -189,12 +188,12 @@ mod tests {
                 det.sqrt()
             }
         };
-        for (omega, tau, gamma) in [(1.0, 0.0, 0.0), (3.0e4, 2.0e-5, 0.0), (50.0, 1e-3, 4.0)] {
-            let dt = damped_limit(omega * omega, tau, gamma);
-            let zeta = (tau * omega * omega + gamma) / (2.0 * omega);
+        for (omega, damping) in [(1.0, 0.0), (3.0e4, 1.8e4), (50.0, 6.5)] {
+            let dt = damped_limit(omega * omega, damping);
+            let zeta = damping / (2.0 * omega);
             assert!(spectral_radius(omega, zeta, dt * (1.0 - 1e-6)) <= 1.0 + 1e-9);
             assert!(spectral_radius(omega, zeta, dt * (1.0 + 1e-3)) > 1.0 + 1e-6);
         }
-        assert_eq!(damped_limit(0.0, 1.0, 1.0), f64::INFINITY);
+        assert_eq!(damped_limit(0.0, 1.0), f64::INFINITY);
     }
 }

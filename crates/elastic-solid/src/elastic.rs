@@ -49,14 +49,14 @@
 //! fraction `s` of the scheme's critical step for the body linearised about its reference
 //! configuration ([`ElasticBody::critical_step`]): with `ω²` the largest eigenvalue of
 //! `M⁻¹K` (Lanczos on finite differences of the forces, over the free particles) and the
-//! damping of that mode bounded by the Kelvin–Voigt and background terms,
-//! `2ζω = τ ω² + γ`, the sub-step is stable for `ω Δt ≤ 2(√(1 + ζ²) − ζ)`. The estimate
-//! follows the gradient, the hourglass stiffness, the supports and any removal. For the
-//! paper's free ice plate (α = 5, β = 0.5, h = 1.3 Δx) it is `Δt_c = 0.45 h / c_s` at
-//! Δx = 8, 4 and 2 cm, where a scan of fixed steps found the threshold between 0.64 and
-//! 0.66 `h / c_s` (the damping bound is conservative); without damping the estimate
-//! (0.81 `h / c_s`) is the threshold itself (the tests: within 3%). The sub-step had been
-//! `0.3 h / c_s`.
+//! damping bounded by the Kelvin–Voigt and background terms, `2ζω = τ ω²_el + γ`
+//! (`ω²_el` the same without the hourglass stiffness, which the Kelvin–Voigt stress does
+//! not damp), the sub-step is stable for `ω Δt ≤ 2(√(1 + ζ²) − ζ)`. The estimate follows
+//! the gradient, the hourglass stiffness, the supports and any removal. For the paper's
+//! free ice plate (α = 5, β = 0.5, h = 1.3 Δx) it is `Δt_c = 0.58 h / c_s` at Δx = 8, 4
+//! and 2 cm, where a scan of fixed steps found the threshold between 0.64 and 0.66
+//! `h / c_s`; without damping the estimate (0.81 `h / c_s`) is the threshold itself (the
+//! tests: within 3%). The sub-step had been `0.3 h / c_s`.
 
 use crate::gradient::{
     Basis, BodyInput, GradientOrder, MAX_BASIS, QuadraticFit, QuadraticTerms, StressOutput,
@@ -105,8 +105,9 @@ pub struct ElasticParams<const D: usize> {
 impl<const D: usize> ElasticParams<D> {
     /// The defaults, measured in the validation study (`docs/validation/elastic.md`), with
     /// gravity `(0, …, −9.81)`:
-    /// - `s = 0.9` of the critical step, itself conservative where the Kelvin–Voigt damping
-    ///   is on (it charges the fastest mode with the damping of a purely elastic one);
+    /// - `s = 0.9` of the critical step (on the ice plate `0.53 h / c_s`, 80% of the
+    ///   measured threshold; the 0.9 covers the estimate's error, below 3% without damping,
+    ///   and the damped bound's);
     /// - `α = 5`: the hourglass penalty adds a stiffness that vanishes under refinement (as
     ///   `(h/H)²` for a plate of thickness `H`). Without it the coarse plate is too soft
     ///   (period +15.9% at 6 particles across, +6.7% at 10); α = 10 makes it too stiff
@@ -599,22 +600,20 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
 
     /// The critical sub-step `Δt_c = 2(√(1 + ζ²) − ζ)/ω` of the body linearised about its
     /// reference configuration (module [`critical`](crate::critical)): `ω²` the largest
-    /// eigenvalue of `M⁻¹K` over the free particles (hourglass stiffness included), its
-    /// damping bounded by `2ζω = τ ω² + γ` (`τ = β h / c_s`, γ the background damping; the
-    /// Kelvin–Voigt stress damps only the elastic part, so this over-charges a mode that is
-    /// partly hourglass and the bound is conservative). Infinite without free particles.
-    /// Estimated when the body is made and again whenever its supports, parameters or
-    /// particles change.
+    /// eigenvalue of `M⁻¹K` over the free particles (hourglass stiffness included). The
+    /// Kelvin–Voigt stress damps the elastic stiffness only, `C = τ K_el`
+    /// (`τ = β h / c_s`), so no mode is damped more than `2ζω = τ ω²_el + γ`, with `ω²_el`
+    /// the largest eigenvalue of `M⁻¹K_el` (the same estimate without the hourglass term)
+    /// and γ the background damping; `Δt_c` takes that damping at the fastest mode.
+    /// Infinite without free particles. Estimated when the body is made and again whenever
+    /// its supports, parameters or particles change.
     pub fn critical_step(&self) -> f64 {
         self.critical_step
     }
 
-    /// Estimates [`critical_step`](Self::critical_step): Lanczos on
-    /// `M⁻¹K u = −(a(X + εu) − a(X))/ε` at rest with no external force, `ε` a millionth of
-    /// `h` at the largest displacement, from a fixed pseudo-random start on the free
-    /// particles. The moving state and everything a force evaluation writes (accelerations,
-    /// volumes, `F`, stresses, hourglass energies) are put back afterwards, so that readers
-    /// and the coupling see the body as it was.
+    /// Estimates [`critical_step`](Self::critical_step). The moving state and everything a
+    /// force evaluation writes (accelerations, volumes, `F`, stresses, hourglass energies)
+    /// are put back afterwards, so that readers and the coupling see the body as it was.
     fn estimate_critical_step(&mut self) -> Result<()> {
         let saved = (
             std::mem::take(&mut self.position),
@@ -631,9 +630,44 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
             self.hourglass_energy.clone(),
         );
         let n = self.len();
-        self.position = self.reference.clone();
         self.velocity = vec![Vector::zeros(); n];
         self.external = vec![Vector::zeros(); n];
+        let tau = self.params.kelvin_voigt * self.kernel.h() / self.sound_speed;
+        let result = self.largest_eigenvalue().and_then(|omega2| {
+            if tau == 0.0 || self.params.hourglass == 0.0 {
+                return Ok((omega2, omega2));
+            }
+            let hourglass = std::mem::replace(&mut self.params.hourglass, 0.0);
+            let elastic2 = self.largest_eigenvalue();
+            self.params.hourglass = hourglass;
+            Ok((omega2, elastic2?))
+        });
+        (
+            self.position,
+            self.velocity,
+            self.external,
+            self.forces_valid,
+        ) = saved;
+        (
+            self.acceleration,
+            self.volume,
+            self.defgrad,
+            self.stress,
+            self.pair_stress,
+            self.hourglass_energy,
+        ) = outputs;
+        let (omega2, elastic2) = result?;
+        let damping = tau * elastic2 + self.params.background_damping;
+        self.critical_step = crate::critical::damped_limit(omega2, damping);
+        Ok(())
+    }
+
+    /// The largest eigenvalue of `M⁻¹K` over the free particles with the current parameters:
+    /// Lanczos on `M⁻¹K u = −(a(X + εu) − a(X))/ε` at rest (velocities and external forces
+    /// zero: the caller's), `ε` a millionth of `h` at the largest displacement, from a fixed
+    /// pseudo-random start on the free particles. Leaves the positions at a perturbed
+    /// reference state.
+    fn largest_eigenvalue(&mut self) -> Result<f64> {
         let free: Vec<bool> = self.support.iter().map(|s| *s == Support::Free).collect();
         let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
         let start: Vec<Vector<D>> = free
@@ -652,46 +686,27 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
             })
             .collect();
         let h = self.kernel.h();
-        let result = self.forces().and_then(|()| {
-            let rest = self.acceleration.clone();
-            let mass = self.mass.clone();
-            crate::critical::largest_eigenvalue(&mass, start, |u, out| {
-                let largest = u.iter().map(|u| u.norm()).fold(0.0, f64::max);
-                let eps = 1e-6 * h / largest;
-                for ((x, x0), u) in self.position.iter_mut().zip(&self.reference).zip(u) {
-                    *x = x0 + u * eps;
-                }
-                self.forces()?;
-                out.clear();
-                out.extend(
-                    self.acceleration
-                        .iter()
-                        .zip(&rest)
-                        .zip(&free)
-                        .map(|((a, a0), &f)| if f { (a0 - a) / eps } else { Vector::zeros() }),
-                );
-                Ok(())
-            })
-        });
-        (
-            self.position,
-            self.velocity,
-            self.external,
-            self.forces_valid,
-        ) = saved;
-        (
-            self.acceleration,
-            self.volume,
-            self.defgrad,
-            self.stress,
-            self.pair_stress,
-            self.hourglass_energy,
-        ) = outputs;
-        let omega2 = result?;
-        let tau = self.params.kelvin_voigt * h / self.sound_speed;
-        self.critical_step =
-            crate::critical::damped_limit(omega2, tau, self.params.background_damping);
-        Ok(())
+        self.position.clone_from(&self.reference);
+        self.forces()?;
+        let rest = self.acceleration.clone();
+        let mass = self.mass.clone();
+        crate::critical::largest_eigenvalue(&mass, start, |u, out| {
+            let largest = u.iter().map(|u| u.norm()).fold(0.0, f64::max);
+            let eps = 1e-6 * h / largest;
+            for ((x, x0), u) in self.position.iter_mut().zip(&self.reference).zip(u) {
+                *x = x0 + u * eps;
+            }
+            self.forces()?;
+            out.clear();
+            out.extend(
+                self.acceleration
+                    .iter()
+                    .zip(&rest)
+                    .zip(&free)
+                    .map(|((a, a0), &f)| if f { (a0 - a) / eps } else { Vector::zeros() }),
+            );
+            Ok(())
+        })
     }
 
     /// Evaluates `F`, the stresses and the accelerations at the current positions and
@@ -1588,7 +1603,7 @@ mod tests {
         .unwrap();
         assert!(snapshot(&body) == before);
         assert!(
-            body.critical_step() > 1.5 * damped,
+            body.critical_step() > 1.2 * damped, // measured 1.40
             "{} vs {damped}",
             body.critical_step()
         );
