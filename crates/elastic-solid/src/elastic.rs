@@ -74,6 +74,17 @@ const CHUNK: usize = 64;
 /// plate of issue 6 in tasks of 64 particles).
 const PARALLEL_MIN: usize = 512;
 
+/// What a force evaluation writes, in [`ElasticBody`]'s field order: accelerations, volumes,
+/// `F`, `P`, `T` and hourglass energies.
+type ForceOutputs<const D: usize> = (
+    Vec<Vector<D>>,
+    Vec<f64>,
+    Vec<Matrix<D>>,
+    Vec<Matrix<D>>,
+    Vec<Matrix<D>>,
+    Vec<f64>,
+);
+
 /// Numerical parameters of an [`ElasticBody`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ElasticParams<const D: usize> {
@@ -621,14 +632,7 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
             std::mem::take(&mut self.external),
             self.forces_valid,
         );
-        let outputs = (
-            self.acceleration.clone(),
-            self.volume.clone(),
-            self.defgrad.clone(),
-            self.stress.clone(),
-            self.pair_stress.clone(),
-            self.hourglass_energy.clone(),
-        );
+        let outputs = self.force_outputs();
         let n = self.len();
         self.velocity = vec![Vector::zeros(); n];
         self.external = vec![Vector::zeros(); n];
@@ -660,6 +664,19 @@ impl<K: Kernel<D>, M: ConstitutiveModel<D>, const D: usize> ElasticBody<K, M, D>
         let damping = tau * elastic2 + self.params.background_damping;
         self.critical_step = crate::critical::damped_limit(omega2, damping);
         Ok(())
+    }
+
+    /// Copies of everything a force evaluation writes: accelerations, volumes, `F`, `P`, `T`
+    /// and hourglass energies.
+    fn force_outputs(&self) -> ForceOutputs<D> {
+        (
+            self.acceleration.clone(),
+            self.volume.clone(),
+            self.defgrad.clone(),
+            self.stress.clone(),
+            self.pair_stress.clone(),
+            self.hourglass_energy.clone(),
+        )
     }
 
     /// The largest eigenvalue of `M⁻¹K` over the free particles with the current parameters:
@@ -1582,18 +1599,7 @@ mod tests {
         let mut body = perturbed_plate(params, true);
         body.velocity[37] = Vector::<2>::new(0.3, -0.2);
         body.advance(2e-4).unwrap();
-        let snapshot = |b: &Plate| {
-            (
-                b.position.clone(),
-                b.velocity.clone(),
-                b.volume.clone(),
-                b.acceleration.clone(),
-                b.defgrad.clone(),
-                b.stress.clone(),
-                b.pair_stress.clone(),
-                b.hourglass_energy.clone(),
-            )
-        };
+        let snapshot = |b: &Plate| (b.position.clone(), b.velocity.clone(), b.force_outputs());
         let before = snapshot(&body);
         let damped = body.critical_step();
         body.set_params(ElasticParams {
