@@ -12,7 +12,9 @@
 //! Every run lives in `OUT/dx<Δx>/<scene>/` (a `floe run` folder). A run that has reached
 //! `--t-end` for the same scene is analysed as it is; a run that stopped early continues from
 //! its checkpoint (written every 10 s of simulated time), so an interrupted study loses at
-//! most 10 s of each run; a folder of another scene is run again from the start.
+//! most 10 s of each run; a folder of another scene is run again from the start. SIGINT
+//! (Ctrl-C) stops the run in progress after its step, with its checkpoint saved, and starts
+//! no other: the study then writes its document from what it has.
 //! `--no-run` analyses what is there and lists what is missing. The study's cost is the sum
 //! of its runs' wall times (`study_run.csv` in each folder).
 //!
@@ -49,6 +51,7 @@ use std::collections::BTreeMap;
 use std::f64::consts::PI;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 #[path = "common/plot.rs"]
@@ -92,6 +95,24 @@ struct Args {
 
 /// The failure text of a run stopped by `--wall-limit`: such a run did not fail.
 const STOPPED: &str = "stopped at the study's wall-time limit";
+/// The failure text of a run stopped by SIGINT (Ctrl-C): such a run did not fail either.
+const INTERRUPT: &str = "stopped by SIGINT";
+
+/// Set by the SIGINT handler: the run in progress stops after its step, saves its checkpoint
+/// and is recorded as far as it got; no further run starts.
+static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+
+/// Why a run was stopped by the study rather than ended by itself: the wall-time limit
+/// passed, or SIGINT came.
+fn stop_reason(deadline: Option<Instant>) -> Option<&'static str> {
+    if INTERRUPTED.load(Ordering::SeqCst) {
+        Some(INTERRUPT)
+    } else if deadline.is_some_and(|d| Instant::now() >= d) {
+        Some(STOPPED)
+    } else {
+        None
+    }
+}
 
 /// Simulated time between checkpoints of a study run (s).
 const CHECKPOINT_INTERVAL: f64 = 10.0;
@@ -114,6 +135,9 @@ fn main() -> Result<(), Failure> {
             .num_threads(n)
             .build_global()?;
     }
+    if let Err(e) = ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::SeqCst)) {
+        eprintln!("warning: no SIGINT handler ({e}): Ctrl-C will stop the study unsaved");
+    }
     std::fs::create_dir_all(args.doc.join("seed-study"))?;
     let mut runs = Vec::new();
     for &dx in &args.dx {
@@ -129,7 +153,7 @@ fn main() -> Result<(), Failure> {
             let done = kept
                 .as_ref()
                 .is_ok_and(|r| !r.failure.is_empty() || r.reached >= args.t_end * (1.0 - 1e-12));
-            if !args.no_run && !done && deadline.is_none_or(|d| Instant::now() < d) {
+            if !args.no_run && !done && stop_reason(deadline).is_none() {
                 ensure_run(&scene, &dir, deadline)?;
             }
             match (analyse(&scene, &dir, &args.doc), kept) {
@@ -240,7 +264,9 @@ fn ensure_run(scene: &Scene, dir: &Path, deadline: Option<Instant>) -> Result<()
         )
         .write(dir)?;
     match summary.failure {
-        Some(f) if f.contains(STOPPED) => println!("{}: {STOPPED}", scene.name),
+        Some(f) if f.contains(STOPPED) || f.contains(INTERRUPT) => {
+            println!("{}: {f}", scene.name)
+        }
         Some(f) => println!("{}: the run failed: {f}", scene.name),
         None => {}
     }
@@ -250,7 +276,7 @@ fn ensure_run(scene: &Scene, dir: &Path, deadline: Option<Instant>) -> Result<()
 /// Prints the simulated and wall time every 10 s of simulated time, and records the wall
 /// time so far in `study_run.csv` (so that a killed run's cost is known to within 10 s of
 /// simulated time when it is continued).
-/// Past its `deadline` it stops the run.
+/// Past its `deadline`, or on SIGINT, it stops the run.
 struct Progress {
     next: f64,
     start: Instant,
@@ -265,8 +291,8 @@ struct Progress {
 
 impl Observer<SceneKernel, 2> for Progress {
     fn observe(&mut self, sim: &SceneSimulation, _: &StepReport<2>) -> Result<(), String> {
-        if self.deadline.is_some_and(|d| Instant::now() >= d) {
-            return Err(STOPPED.to_string());
+        if let Some(why) = stop_reason(self.deadline) {
+            return Err(why.to_string());
         }
         if sim.time() >= self.next {
             println!(
@@ -316,10 +342,10 @@ impl Summary {
     }
 
     /// Why the run ended early: empty for a run that reached its end or was stopped by
-    /// `--wall-limit`.
+    /// `--wall-limit` or SIGINT.
     fn failure(&self) -> &str {
         match self.text("failure") {
-            f if f.contains(STOPPED) => "",
+            f if f.contains(STOPPED) || f.contains(INTERRUPT) => "",
             f => f,
         }
     }
