@@ -1368,8 +1368,8 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
     }
 
     /// Heat conduction over `dt` across the fluid and the thermal structures (walls and the
-    /// other structures adiabatic), with neighbour lists for the current positions; `None`
-    /// with heat off.
+    /// other structures adiabatic), with neighbour lists for the current positions, offered
+    /// to the fluid solver ([`Isph::offer_neighbours`]); `None` with heat off.
     fn conduct(&mut self, dt: f64) -> floe_heat::Result<Option<floe_heat::StepReport>> {
         let Some(th) = &mut self.thermal else {
             return Ok(None);
@@ -1405,7 +1405,20 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
             });
         }
         th.solver.update_neighbours(&sets)?;
-        th.solver.step(&mut sets, dt).map(Some)
+        let report = th.solver.step(&mut sets, dt)?;
+        drop(sets);
+        // The fluid's lists within itself are the next fluid step's predictor lists, unless
+        // the fluid is sorted or gains melted particles before it.
+        if let Some(list) = th.solver.neighbour_list(0, 0) {
+            let radius = th.solver.kernel().support_radius();
+            self.isph.offer_neighbours(
+                &self.fluid.particles.position,
+                radius,
+                th.solver.periodicity(),
+                list,
+            );
+        }
+        Ok(Some(report))
     }
 
     /// Moves the particles the heat solver found melted (`φ ≥ 1`) from their structures to

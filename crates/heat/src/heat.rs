@@ -216,6 +216,25 @@ impl<K: Kernel<D>, const D: usize> Heat<K, D> {
         })
     }
 
+    /// The neighbour lists of the last [`update_neighbours`](Self::update_neighbours) from
+    /// the targets of set `target` to the sources of set `source` (within set `target` where
+    /// the two are the same, by [`CellGrid::neighbours_within`]), of radius the kernel's
+    /// support over [`periodicity`](Self::periodicity); `None` where one of the sets is
+    /// adiabatic (no list) or there is no such pair of sets.
+    pub fn neighbour_list(&self, target: usize, source: usize) -> Option<&NeighbourList> {
+        let n = self.sizes.len();
+        let listed = target < n
+            && source < n
+            && participates(self.roles[target])
+            && participates(self.roles[source]);
+        listed.then(|| &self.lists[target * n + source])
+    }
+
+    /// The periodic axes.
+    pub fn periodicity(&self) -> &Periodicity<D> {
+        &self.periodicity
+    }
+
     /// The parameters.
     pub fn params(&self) -> &HeatParams {
         &self.params

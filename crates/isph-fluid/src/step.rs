@@ -114,6 +114,16 @@ struct BoundaryLists<const D: usize> {
     spacing: Vec<f64>,
 }
 
+/// Neighbour lists of the fluid within itself that another module found, with the positions
+/// they were found at ([`Isph::offer_neighbours`]).
+#[derive(Debug, Default)]
+struct OfferedLists<const D: usize> {
+    at: Vec<Vector<D>>,
+    list: NeighbourList,
+    /// How many searches took these lists instead of searching.
+    taken: u64,
+}
+
 /// The incompressible SPH solver: parameters, kernel, pressure solver and the buffers of one
 /// step, reused from step to step.
 #[derive(Debug)]
@@ -126,6 +136,8 @@ pub struct Isph<K: Kernel<D>, const D: usize> {
     time: f64,
     grid: CellGrid<D>,
     list: NeighbourList,
+    /// Lists of the fluid within itself found by another module ([`Isph::offer_neighbours`]).
+    offered: OfferedLists<D>,
     walls: Vec<BoundaryLists<D>>,
     u_star: Vec<Vector<D>>,
     r_star: Vec<Vector<D>>,
@@ -167,6 +179,7 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
             time: 0.0,
             grid,
             list: NeighbourList::new(),
+            offered: OfferedLists::default(),
             walls: Vec::new(),
             u_star: Vec::new(),
             r_star: Vec::new(),
@@ -181,6 +194,40 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
             mean_accel: Vector::zeros(),
             ppe: PpeSystem::default(),
         })
+    }
+
+    /// Offers the fluid's neighbour lists within itself at `positions`, found by another
+    /// module with [`CellGrid::neighbours_within`] of radius `radius` over `periodicity` (the
+    /// coupled simulation offers the heat solver's, found where the fluid ends each step). A
+    /// later search of this solver at exactly these positions — the next step's predictor —
+    /// copies them instead of searching again. They are the lists its own search would find,
+    /// pair for pair in the same order, so the step is bit for bit the same, one search
+    /// cheaper. Returns whether the lists were kept: not for another radius than the
+    /// kernel's support or another periodicity than this solver's, nor where `list` is not
+    /// one list per position over the same set.
+    pub fn offer_neighbours(
+        &mut self,
+        positions: &[Vector<D>],
+        radius: f64,
+        periodicity: &Periodicity<D>,
+        list: &NeighbourList,
+    ) -> bool {
+        let fits = radius == self.grid.radius()
+            && *periodicity == self.periodicity
+            && list.len() == positions.len()
+            && list.n_sources() == positions.len();
+        if fits {
+            self.offered.at.clear();
+            self.offered.at.extend_from_slice(positions);
+            self.offered.list.clone_from(list);
+        }
+        fits
+    }
+
+    /// How many neighbour searches took offered lists ([`offer_neighbours`](Self::offer_neighbours))
+    /// instead of searching.
+    pub fn offered_lists_taken(&self) -> u64 {
+        self.offered.taken
     }
 
     /// The parameters.
@@ -508,11 +555,19 @@ impl<K: Kernel<D>, const D: usize> Isph<K, D> {
     /// boundaries binned by [`bin_boundaries`](Self::bin_boundaries)).
     fn neighbours(&mut self, x: &[Vector<D>], boundaries: &[Boundary<'_, D>]) -> Result<()> {
         self.grid.build(x)?;
-        self.grid.neighbours_within(&mut self.list);
+        if !x.is_empty() && self.offered.at == x {
+            self.list.clone_from(&self.offered.list);
+            self.offered.taken += 1;
+        } else {
+            self.grid.neighbours_within(&mut self.list);
+        }
         for (b, w) in boundaries.iter().zip(self.walls.iter_mut()) {
-            w.grid.neighbours_of(x, &mut w.fluid_to_wall)?;
+            // The boundary's particles query the fluid grid; the fluid's lists to the
+            // boundary are their transpose (a pass over the few pairs, not a query per fluid
+            // particle of a grid that is mostly empty around it).
             self.grid
                 .neighbours_of(&b.particles.position, &mut w.wall_to_fluid)?;
+            w.wall_to_fluid.transpose_into(&mut w.fluid_to_wall);
         }
         Ok(())
     }

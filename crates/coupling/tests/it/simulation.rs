@@ -228,14 +228,24 @@ fn heated_scene(sort: u64) -> Simulation<CubicSpline<2>, 2> {
 /// nearest, found by brute force) with the same position, velocity, pressure and enthalpy
 /// to round-off, and the box is where it is in the unsorted run. A field left out of the
 /// sort would put one particle's enthalpy or pressure on another (differences of kelvins
-/// and pascals, not 1e-9).
+/// and pascals, not 1e-9). A sort that moved particles also stops the next fluid step from
+/// taking the heat's neighbour lists, found before it.
 #[test]
 fn sorting_the_fluid_moves_every_field_with_its_particle() {
     let (mut sorted, mut unsorted) = (heated_scene(1), heated_scene(0));
-    for _ in 0..10 {
+    let mut later_fluid_steps = 0;
+    for k in 0..10 {
         sorted.step_with(1e-3).unwrap();
-        unsorted.step_with(1e-3).unwrap();
+        let report = unsorted.step_with(1e-3).unwrap();
+        if k > 0 {
+            later_fluid_steps += report.coupling_iterations as u64;
+        }
     }
+    // Unsorted, every fluid step after the first took the heat's lists of the step before
+    // ([`Isph::offer_neighbours`]) instead of searching; sorted, only those after a sort that
+    // changed nothing.
+    assert_eq!(unsorted.isph().offered_lists_taken(), later_fluid_steps);
+    assert!(sorted.isph().offered_lists_taken() <= later_fluid_steps);
     let (a, b) = (sorted.fluid(), unsorted.fluid());
     let (ea, eb) = (
         sorted.fluid_enthalpy().unwrap(),

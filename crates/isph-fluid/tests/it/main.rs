@@ -4,6 +4,7 @@
 mod cavitation;
 mod dam_break;
 mod hydrostatic;
+mod offered;
 mod periodic;
 mod poiseuille;
 mod squeeze;

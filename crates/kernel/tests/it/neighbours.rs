@@ -1,6 +1,7 @@
 //! The cell-grid neighbour lists against a brute-force O(N²) search: exactly the same pairs,
 //! for random sets in 1-D, 2-D and 3-D, periodic axes, two different sets, empty sets, all
-//! particles in one cell and a particle far outside the others' bounding box.
+//! particles in one cell and a particle far outside the others' bounding box; the transpose
+//! of a two-set list against the brute force the other way round.
 
 use floe_kernel::{CellGrid, Error, NeighbourList, Periodicity, Permutation, Vector};
 use proptest::prelude::*;
@@ -67,6 +68,18 @@ fn check<const D: usize>(
         sorted_lists(&list)
             .iter()
             .all(|v| v.windows(2).all(|w| w[0] < w[1]))
+    );
+    // Transposed, the sources' neighbours among the targets, each list ascending.
+    let mut back = NeighbourList::new();
+    list.transpose_into(&mut back);
+    assert_eq!(back.len(), sources.len());
+    assert_eq!(back.n_sources(), targets.len());
+    let back: Vec<Vec<u32>> = (0..back.len())
+        .map(|j| back.neighbours(j).to_vec())
+        .collect();
+    assert_eq!(
+        back,
+        brute_force(sources, targets, radius, &periodicity, false)
     );
     grid
 }
