@@ -152,6 +152,9 @@ pub struct Heat<K: Kernel<D>, const D: usize> {
     converted_mass: f64,
 }
 
+/// Pairs per parallel work item of the pair weights.
+const PAIR_CHUNK: usize = 4096;
+
 fn participates(b: ThermalBoundary) -> bool {
     b != ThermalBoundary::Adiabatic
 }
@@ -283,20 +286,31 @@ impl<K: Kernel<D>, const D: usize> Heat<K, D> {
                 }
             }
         }
-        for (a, target) in sets.iter().enumerate() {
-            for (b, source) in sets.iter().enumerate() {
-                if !(participates(target.boundary) && participates(source.boundary)) {
+        for a in 0..n {
+            for b in a..n {
+                if !(participates(sets[a].boundary) && participates(sets[b].boundary)) {
                     continue;
                 }
-                let Some(grid) = self.grids[b].as_ref() else {
+                if a == b {
+                    if let Some(grid) = self.grids[a].as_ref() {
+                        grid.neighbours_within(&mut self.lists[a * n + a]);
+                    }
+                    continue;
+                }
+                // The smaller set's particles query the other's grid; the other direction is
+                // the transpose (the same pairs, without a query per particle of the larger).
+                let (small, large) = if sets[a].len() <= sets[b].len() {
+                    (a, b)
+                } else {
+                    (b, a)
+                };
+                let Some(grid) = self.grids[large].as_ref() else {
                     continue;
                 };
-                let list = &mut self.lists[a * n + b];
-                if a == b {
-                    grid.neighbours_within(list);
-                } else {
-                    grid.neighbours_of(target.position, list)?;
-                }
+                let mut searched = std::mem::take(&mut self.lists[small * n + large]);
+                grid.neighbours_of(sets[small].position, &mut searched)?;
+                searched.transpose_into(&mut self.lists[large * n + small]);
+                self.lists[small * n + large] = searched;
             }
         }
         let eps2 = (self.params.eta * self.kernel.h()).powi(2);
@@ -310,16 +324,27 @@ impl<K: Kernel<D>, const D: usize> Heat<K, D> {
                 }
                 let list = &self.lists[a * n + b];
                 let (kernel, periodicity) = (&self.kernel, &self.periodicity);
-                // In parallel over the targets; rayon keeps their order.
-                weights.par_extend((0..target.len()).into_par_iter().flat_map_iter(|i| {
-                    let xi = &target.position[i];
-                    list.neighbours(i).iter().map(move |&j| {
-                        let r = periodicity
-                            .displacement(xi, &source.position[j as usize])
-                            .norm();
-                        pair_weight(kernel, r, eps2)
-                    })
-                }));
+                let (offsets, indices) = (list.offsets(), list.indices());
+                weights.resize(list.n_pairs(), (0.0, 0.0));
+                // In parallel over fixed chunks of pairs, each starting at the target that
+                // holds its first pair.
+                weights
+                    .par_chunks_mut(PAIR_CHUNK)
+                    .enumerate()
+                    .for_each(|(c, out)| {
+                        let first = c * PAIR_CHUNK;
+                        let mut i = offsets.partition_point(|&o| o <= first) - 1;
+                        for (p, w) in (first..).zip(out.iter_mut()) {
+                            while offsets[i + 1] <= p {
+                                i += 1;
+                            }
+                            let j = indices[p] as usize;
+                            let r = periodicity
+                                .displacement(&target.position[i], &source.position[j])
+                                .norm();
+                            *w = pair_weight(kernel, r, eps2);
+                        }
+                    });
             }
         }
         self.state.resize_with(n, SetState::default);
