@@ -142,8 +142,11 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
         self.fluid_grid.build(&self.fluid.particles.position)?;
         for s in &mut self.solids {
             s.grid.build(s.body.positions())?;
-            s.grid
-                .neighbours_of(&self.fluid.particles.position, &mut s.from_fluid)?;
+            // The solid's particles query the fluid grid; the fluid's lists to the solid are
+            // the transpose (no query per fluid particle of the solid's grid).
+            self.fluid_grid
+                .neighbours_of(s.body.positions(), &mut s.to_fluid)?;
+            s.to_fluid.transpose_into(&mut s.from_fluid);
         }
         if self.interface_pressure == InterfacePressure::Renormalised {
             self.renormalise_interface()?;
@@ -164,7 +167,6 @@ impl<K: Kernel<D>, const D: usize> Simulation<K, D> {
             let vs = s.body.volumes();
             let us = s.body.velocities();
             let ps = &s.pressure;
-            self.fluid_grid.neighbours_of(xs, &mut s.to_fluid)?;
             s.force.iter_mut().for_each(|f| *f = Vector::zeros());
             let pairs = Pairs::new(xs, xf, &s.to_fluid, &periodicity)?;
             pairs.gather(&mut s.force, |a, f, r_af, r| {
