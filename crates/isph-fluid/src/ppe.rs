@@ -170,8 +170,14 @@ impl PpeSystem {
                             entries.push((unknown[j], -c));
                         }
                     }
-                    entries.push((u, diagonal));
-                    entries.sort_unstable_by_key(|e| e.0);
+                    // The lists of cell-sorted particles come mostly in ascending order
+                    // already: sort only where they do not, then put the diagonal in place
+                    // (the columns are distinct, so the row is the same either way).
+                    if !entries.is_sorted_by_key(|e| e.0) {
+                        entries.sort_unstable_by_key(|e| e.0);
+                    }
+                    let diagonal_at = entries.partition_point(|e| e.0 < u);
+                    entries.insert(diagonal_at, (u, diagonal));
                     for &(col, v) in entries.iter() {
                         idx[at] = col;
                         val[at] = v;
