@@ -28,8 +28,7 @@
 //! the floating boxes (272 s) and the 4-across plates (51 s, 167 s) are most of it.
 
 mod common;
-#[path = "common/plot.rs"]
-mod plot;
+use floe::scenario::plot;
 
 use floe::coupling::CouplingIterations;
 use floe::coupling::cases::{

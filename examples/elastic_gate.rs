@@ -32,8 +32,7 @@ mod common;
 mod coupling;
 #[path = "common/csv_stream.rs"]
 mod csv_stream;
-#[path = "common/plot.rs"]
-mod plot;
+use floe::scenario::plot;
 #[path = "common/resume.rs"]
 mod resume;
 #[path = "common/solid.rs"]

@@ -8,8 +8,7 @@
 //! ```
 
 mod common;
-#[path = "common/plot.rs"]
-mod plot;
+use floe::scenario::plot;
 
 use floe::isph::cases::{
     Cost, buchner, buchner_params, front_error, hydrostatic_tank, martin_moyce, mean_over,

@@ -11,8 +11,7 @@
 //! error `∇·r / D - 1`. Writes `kernels.csv`, `kernels.md` and the plot `kernels.png`
 //! (default `docs/validation/`).
 
-#[path = "common/plot.rs"]
-mod plot;
+use floe::scenario::plot;
 
 use floe::kernel::operators;
 use floe::kernel::{

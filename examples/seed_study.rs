@@ -54,8 +54,7 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
-#[path = "common/plot.rs"]
-mod plot;
+use floe::scenario::plot;
 
 type Failure = Box<dyn std::error::Error>;
 

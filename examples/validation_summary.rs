@@ -18,8 +18,7 @@
 mod common;
 #[path = "common/convergence.rs"]
 mod convergence;
-#[path = "common/plot.rs"]
-mod plot;
+use floe::scenario::plot;
 
 use convergence::{Need, Point, Trend};
 use plot::{Panel, Series as Curve};

@@ -281,7 +281,8 @@ fn a_killed_run_resumes_from_its_periodic_checkpoint() {
 /// The README's main command, shortened to 0.1 s of simulated time: it succeeds, and what it
 /// writes parses — every probe row has one finite number per column with time increasing,
 /// every VTU snapshot of the series holds `NumberOfPoints` = all particles of the summary with
-/// every data array complete and finite, and every PNG decodes.
+/// every data array complete and finite, and every PNG decodes, the gauge and melt curves
+/// (`png/curves.png`) among them and drawn.
 #[test]
 fn readme_main_command_writes_files_that_parse() {
     let readme =
@@ -385,4 +386,19 @@ fn readme_main_command_writes_files_that_parse() {
         pngs += 1;
     }
     assert!(pngs >= 2, "{pngs} pictures");
+    // The curves drawn from probes.csv: something besides the white background (axes,
+    // lines, text).
+    let curves = out.join("png/curves.png");
+    let decoder = png::Decoder::new(std::io::BufReader::new(
+        std::fs::File::open(&curves).unwrap(),
+    ));
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+    reader.next_frame(&mut buf).unwrap();
+    let drawn = buf.iter().filter(|&&b| b < 200).count();
+    assert!(
+        drawn > buf.len() / 200,
+        "curves.png: {drawn} dark bytes of {}",
+        buf.len()
+    );
 }

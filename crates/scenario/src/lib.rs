@@ -22,6 +22,7 @@ pub mod error;
 pub mod geometry;
 pub mod motion;
 pub mod output;
+pub mod plot;
 pub mod probes;
 pub mod run;
 pub mod scene;

@@ -4,6 +4,7 @@
 
 use crate::build::{Layout, SceneKernel, SceneSimulation};
 use crate::output::{ParticleFrame, Phase, csv_text, png_bytes, pvd_text, vtu_text, write_atomic};
+use crate::plot;
 use crate::scene::Probes;
 use crate::{Error, Result};
 use floe_coupling::{Observer, Simulation, StepReport};
@@ -272,10 +273,60 @@ pub struct RecorderState {
     pub melted: f64,
 }
 
+/// The panels of `png/curves.png` from the rows of `probes.csv`: the free-surface elevation
+/// at each wave gauge (`eta_x*`) against time, and the melted ice mass (`melted_mass`).
+fn curves(header: &str, rows: &[String]) -> Vec<plot::Panel> {
+    let names: Vec<&str> = header.split(',').collect();
+    let values: Vec<Vec<f64>> = rows
+        .iter()
+        .map(|r| {
+            r.split(',')
+                .map(|v| v.parse().unwrap_or(f64::NAN))
+                .collect()
+        })
+        .collect();
+    let column = |k: usize| -> Vec<(f64, f64)> {
+        values
+            .iter()
+            .filter_map(|v| Some((*v.first()?, *v.get(k)?)))
+            .filter(|(t, y)| t.is_finite() && y.is_finite())
+            .collect()
+    };
+    let series = |prefix: &str| -> Vec<plot::Series> {
+        names
+            .iter()
+            .enumerate()
+            .filter(|(_, n)| n.starts_with(prefix))
+            .enumerate()
+            .map(|(style, (k, n))| plot::Series {
+                name: match n.strip_prefix("eta_x") {
+                    Some(x) => format!("gauge at x = {x} m"),
+                    None => n.replace('_', " "),
+                },
+                points: column(k),
+                style,
+            })
+            .collect()
+    };
+    let panel = |title: &str, y_label: &str, series| plot::Panel {
+        title: title.to_string(),
+        x_label: "t (s)".to_string(),
+        y_label: y_label.to_string(),
+        log_x: false,
+        log_y: false,
+        series,
+    };
+    vec![
+        panel("free surface at the wave gauges", "η (m)", series("eta_x")),
+        panel("melted ice", "melted mass (kg/m)", series("melted_mass")),
+    ]
+}
+
 /// The observer of a scene's run: samples the probes every `probe_interval`, writes a
 /// snapshot (`snapshots/particles_NNNNN.vtu`, `png/frame_NNNNN.png`, the `particles.pvd`
-/// series) every `snapshot_interval`, and rewrites `probes.csv` with each snapshot and at
-/// [`finish`](Self::finish). Every file is written atomically.
+/// series) every `snapshot_interval`, and rewrites `probes.csv` and its curves
+/// (`png/curves.png`: the wave gauges and the melted mass against time) with each snapshot,
+/// before each checkpoint and at [`finish`](Self::finish). Every file is written atomically.
 pub struct Recorder {
     out: PathBuf,
     layout: Layout,
@@ -428,12 +479,17 @@ impl Recorder {
         self.write_csv()
     }
 
-    /// Rewrites `probes.csv`.
+    /// Rewrites `probes.csv` and the curves drawn from it, `png/curves.png`.
     fn write_csv(&self) -> Result<()> {
         write_atomic(
             &self.out.join("probes.csv"),
             csv_text(&self.header, &self.rows).as_bytes(),
-        )
+        )?;
+        let path = self.out.join("png/curves.png");
+        plot::line_plot(&path, 2, &curves(&self.header, &self.rows)).map_err(|e| Error::Io {
+            path,
+            source: std::io::Error::other(e),
+        })
     }
 
     /// Records the initial state (a probe row and snapshot 0).

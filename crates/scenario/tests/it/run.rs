@@ -114,16 +114,18 @@ fn small_scene_writes_parseable_output() {
         }
     }
 
-    // PNG pictures decode, 1600 pixels wide.
+    // PNG pictures decode: one frame per snapshot, 1600 pixels wide, and the curves (two
+    // panels of 760 pixels side by side).
     let pngs: Vec<_> = std::fs::read_dir(out.join("png"))
         .unwrap()
         .map(|e| e.unwrap().path())
         .collect();
-    assert_eq!(pngs.len(), 3);
+    assert_eq!(pngs.len(), 4);
     for p in pngs {
+        let curves = p.file_name().is_some_and(|f| f == "curves.png");
         let dec = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(p).unwrap()));
         let reader = dec.read_info().unwrap();
-        assert_eq!(reader.info().width, 1600);
+        assert_eq!(reader.info().width, if curves { 1520 } else { 1600 });
     }
     // Atomic writes leave no temporary file behind.
     let tmp = walk(&out)

@@ -1,9 +1,7 @@
-//! PNG line plots for the validation documents, on `plotters` with a bundled font (DejaVu
-//! Sans, `assets/fonts/`) so that text renders on a machine without system fonts. The text is
+//! PNG line plots — a run's gauge and melt curves (`png/curves.png`) and the validation
+//! documents' figures — on `plotters` with a bundled font (DejaVu Sans, the crate's
+//! `assets/fonts/`) so that text renders on a machine without system fonts. The text is
 //! drawn with `ab_glyph` by `Canvas`, a wrapper of plotters' bitmap backend.
-//!
-//! Included only by the examples that draw plots (`#[path = "common/plot.rs"] mod plot;`),
-//! so that the examples without plots carry none of it.
 
 use ab_glyph::{Font, FontRef, OutlinedGlyph, ScaleFont, point};
 use plotters::coord::Shift;
@@ -28,7 +26,7 @@ const COLOURS: [RGBColor; 6] = [
 ];
 
 /// The bundled font's file.
-static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+static FONT: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
 
 /// One curve: its legend name, its `(x, y)` points in order, and its style index, which picks
 /// the colour and the marker shape (circle, triangle, square, diamond; wrapping).
